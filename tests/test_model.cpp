@@ -308,6 +308,63 @@ TEST_P(ModelProperties, JdotQdotMatchesFiniteDifferences) {
   }
 }
 
+// The closed-form forward dynamics (PlanarArm, MobileArm override Model::forward_dynamics)
+// against the equation of motion itself: H qddot + C = tau, with H and C from dynamics().
+TEST_P(ModelProperties, ForwardDynamicsSolvesTheEquationOfMotion) {
+  std::uniform_real_distribution<double> torque(-50.0, 50.0);
+  ModelData d = model().make_data();
+  for (int trial = 0; trial < 200; ++trial) {
+    const State s = random_state(model(), rng_);
+    VectorXd tau(model().dof());
+    for (Eigen::Index i = 0; i < tau.size(); ++i) tau(i) = torque(rng_);
+    VectorXd qddot = VectorXd::Constant(model().dof(), kNaN);
+    model().forward_dynamics(s.q, s.qdot, tau, d, qddot);
+    const MatrixXd H = inertia_at(model(), s.q);
+    const VectorXd C = bias_at(model(), s.q, s.qdot);
+    const VectorXd residual = H * qddot + C - tau;
+    EXPECT_LE(residual.cwiseAbs().maxCoeff(), 1e-12 * (1.0 + tau.cwiseAbs().maxCoeff() + C.cwiseAbs().maxCoeff()))
+        << "q = " << s.q.transpose() << ", qdot = " << s.qdot.transpose();
+  }
+}
+
+// The override agrees with the interface's default (dynamics() then a Cholesky solve), which
+// every other model (MujocoModel) uses.
+TEST_P(ModelProperties, ForwardDynamicsMatchesTheCholeskyDefault) {
+  struct ViaDefault : Model {
+    const Model& m;
+    explicit ViaDefault(const Model& model) : m(model) {}
+    std::string_view name() const noexcept override { return "via_default"; }
+    Eigen::Index dof() const noexcept override { return m.dof(); }
+    Eigen::Index task_dim() const noexcept override { return m.task_dim(); }
+    Eigen::Index position_dim() const noexcept override { return m.position_dim(); }
+    std::vector<std::string> joint_names() const override { return m.joint_names(); }
+    std::vector<std::string> task_names() const override { return m.task_names(); }
+    bool joint_is_prismatic(Eigen::Index i) const noexcept override { return m.joint_is_prismatic(i); }
+    void kinematics(const ConstVec& q, ModelData& d) const noexcept override { m.kinematics(q, d); }
+    void jdot_qdot(const ConstVec& q, const ConstVec& qd, ModelData& d) const noexcept override {
+      m.jdot_qdot(q, qd, d);
+    }
+    void dynamics(const ConstVec& q, const ConstVec& qd, ModelData& d) const noexcept override {
+      m.dynamics(q, qd, d);
+    }
+    double potential_energy(const ConstVec& q) const noexcept override { return m.potential_energy(q); }
+  };
+  const ViaDefault reference(model());
+  ModelData d = model().make_data();
+  ModelData d_ref = reference.make_data();
+  std::uniform_real_distribution<double> torque(-50.0, 50.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const State s = random_state(model(), rng_);
+    VectorXd tau(model().dof());
+    for (Eigen::Index i = 0; i < tau.size(); ++i) tau(i) = torque(rng_);
+    VectorXd a(model().dof()), a_ref(model().dof());
+    model().forward_dynamics(s.q, s.qdot, tau, d, a);
+    reference.forward_dynamics(s.q, s.qdot, tau, d_ref, a_ref);
+    EXPECT_LE(max_abs(a - a_ref), 1e-12 * (1.0 + a_ref.cwiseAbs().maxCoeff()))
+        << "q = " << s.q.transpose() << ", qdot = " << s.qdot.transpose();
+  }
+}
+
 TEST_P(ModelProperties, MakeDataSizesEveryField) {
   const Eigen::Index n = model().dof();
   const Eigen::Index m = model().task_dim();

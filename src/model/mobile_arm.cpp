@@ -8,6 +8,8 @@
 
 #include "tmtj/model/mobile_arm.hpp"
 
+#include <Eigen/LU>
+
 #include <charconv>
 #include <cmath>
 #include <stdexcept>
@@ -102,29 +104,28 @@ Eigen::Vector3d jdot_qdot(const MobileArmParams& p, const Eigen::Vector3d& q,
   return Eigen::Vector3d(-k1 * a.c2 - k2 * a.c23, -k1 * a.s2 - k2 * a.s23, 0.0);
 }
 
-Eigen::Matrix3d inertia(const MobileArmParams& p, const Eigen::Vector3d& q) noexcept {
+namespace {
+
+Eigen::Matrix3d inertia_at(const MobileArmParams& p, const LinkAngles& a) noexcept {
   const PlanarArmParams& r = p.arm;
-  const double s2 = std::sin(q(1));
-  const double s23 = std::sin(q(1) + q(2));
   // Base-arm coupling: x momentum of the links per unit joint rate, with the first moments
   // mA = m1 lc1 + m2 l1 (about the shoulder) and mB = m2 lc2 (about the elbow).
   const double mA = r.m1 * r.lc1 + r.m2 * r.l1;
   const double mB = r.m2 * r.lc2;
-  const double h12 = -(mA * s2 + mB * s23);
-  const double h13 = -mB * s23;
+  const double h12 = -(mA * a.s2 + mB * a.s23);
+  const double h13 = -mB * a.s23;
   Eigen::Matrix3d H;
   H(0, 0) = p.m_base + r.m1 + r.m2;
   H(0, 1) = H(1, 0) = h12;
   H(0, 2) = H(2, 0) = h13;
   // The arm's block is the fixed-base arm's H at (q2, q3).
-  H.bottomRightCorner<2, 2>() = planar_arm::inertia(r, Eigen::Vector2d(q(1), q(2)));
+  H.bottomRightCorner<2, 2>() = planar_arm::inertia_from_cos(r, a.c3);
   return H;
 }
 
-Eigen::Vector3d bias(const MobileArmParams& p, const Eigen::Vector3d& q,
-                     const Eigen::Vector3d& qdot) noexcept {
+Eigen::Vector3d bias_at(const MobileArmParams& p, const LinkAngles& a,
+                        const Eigen::Vector3d& qdot) noexcept {
   const PlanarArmParams& r = p.arm;
-  const LinkAngles a(q);
   const double q2d = qdot(1);
   const double q3d = qdot(2);
   const double w23 = q2d + q3d;
@@ -144,6 +145,17 @@ Eigen::Vector3d bias(const MobileArmParams& p, const Eigen::Vector3d& q,
   return Eigen::Vector3d(-(mA * a.c2 * q2d * q2d + mB * a.c23 * w23 * w23) - total_mass * gx,
                          -h * (2.0 * q2d * q3d + q3d * q3d) + g2,
                          h * q2d * q2d + g23);
+}
+
+}  // namespace
+
+Eigen::Matrix3d inertia(const MobileArmParams& p, const Eigen::Vector3d& q) noexcept {
+  return inertia_at(p, LinkAngles(q));
+}
+
+Eigen::Vector3d bias(const MobileArmParams& p, const Eigen::Vector3d& q,
+                     const Eigen::Vector3d& qdot) noexcept {
+  return bias_at(p, LinkAngles(q), qdot);
 }
 
 double potential_energy(const MobileArmParams& p, const Eigen::Vector3d& q) noexcept {
@@ -175,9 +187,24 @@ void MobileArm::jdot_qdot(const ConstVec& q, const ConstVec& qdot, ModelData& da
 }
 
 void MobileArm::dynamics(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept {
-  const Eigen::Vector3d qf(q(0), q(1), q(2));
-  data.H = mobile_arm::inertia(p_, qf);
-  data.C = mobile_arm::bias(p_, qf, Eigen::Vector3d(qdot(0), qdot(1), qdot(2)));
+  // One set of sines and cosines serves both H and C.
+  const LinkAngles a(Eigen::Vector3d(q(0), q(1), q(2)));
+  data.H = mobile_arm::inertia_at(p_, a);
+  data.C = mobile_arm::bias_at(p_, a, Eigen::Vector3d(qdot(0), qdot(1), qdot(2)));
+}
+
+void MobileArm::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const ConstVec& tau,
+                                 ModelData& /*data*/, Eigen::Ref<Eigen::VectorXd> qddot) const noexcept {
+  // H and C from one set of sines and cosines, then qddot = H^-1 (tau - C) by Eigen's 3 x 3
+  // cofactor inverse: one division on the critical path, where a Cholesky solve chains three
+  // square roots and six divisions. H is positive definite (the kinetic energy of a system
+  // of positive masses), and well conditioned for the chapter's parameters.
+  const LinkAngles a(Eigen::Vector3d(q(0), q(1), q(2)));
+  const Eigen::Matrix3d H = mobile_arm::inertia_at(p_, a);
+  const Eigen::Vector3d r =
+      Eigen::Vector3d(tau(0), tau(1), tau(2)) -
+      mobile_arm::bias_at(p_, a, Eigen::Vector3d(qdot(0), qdot(1), qdot(2)));
+  qddot = H.inverse() * r;
 }
 
 double MobileArm::potential_energy(const ConstVec& q) const noexcept {

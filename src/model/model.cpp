@@ -1,5 +1,7 @@
 #include "tmtj/model/model.hpp"
 
+#include <Eigen/Cholesky>
+
 namespace tmtj {
 
 ModelData Model::make_data() const {
@@ -12,6 +14,39 @@ ModelData Model::make_data() const {
   d.H = Eigen::MatrixXd::Zero(n, n);
   d.C = Eigen::VectorXd::Zero(n);
   return d;
+}
+
+namespace {
+
+/// x <- H^-1 x for a symmetric positive definite K x K H, by a fixed-size Cholesky on the
+/// stack: for 2 and 3 joints several times faster than the run-time-sized factorisation,
+/// with the same algorithm (unblocked LL^T).
+template <int K>
+void solve_spd_fixed(const Eigen::MatrixXd& h, Eigen::Ref<Eigen::VectorXd> x) noexcept {
+  using Mat = Eigen::Matrix<double, K, K>;
+  using Vec = Eigen::Matrix<double, K, 1>;
+  const Eigen::LLT<Mat> llt(h.template topLeftCorner<K, K>());
+  Vec v = x;
+  llt.solveInPlace(v);
+  x = v;
+}
+
+}  // namespace
+
+void Model::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const ConstVec& tau,
+                             ModelData& data, Eigen::Ref<Eigen::VectorXd> qddot) const noexcept {
+  dynamics(q, qdot, data);
+  qddot = tau - data.C;
+  switch (q.size()) {
+    case 1: qddot(0) /= data.H(0, 0); break;
+    case 2: solve_spd_fixed<2>(data.H, qddot); break;
+    case 3: solve_spd_fixed<3>(data.H, qddot); break;
+    default: {
+      // In place: the factor overwrites data.H, nothing is allocated.
+      Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(data.H);
+      llt.solveInPlace(qddot);
+    }
+  }
 }
 
 double Model::kinetic_energy(const ConstVec& q, const ConstVec& qdot,

@@ -102,9 +102,7 @@ Eigen::Vector2d jdot_qdot(const PlanarArmParams& p, const Eigen::Vector2d& q,
   return Eigen::Vector2d(-k1 * a.c1 - k2 * a.c12, -k1 * a.s1 - k2 * a.s12);
 }
 
-namespace {
-
-Eigen::Matrix2d inertia_at(const PlanarArmParams& p, double c2) noexcept {
+Eigen::Matrix2d inertia_from_cos(const PlanarArmParams& p, double c2) noexcept {
   // H22 = I2 + m2 lc2^2 (link 2 about joint 2); the elbow term m2 l1 lc2 c2 couples the links.
   const double h22 = p.I2 + p.m2 * p.lc2 * p.lc2;
   const double e = p.m2 * p.l1 * p.lc2 * c2;
@@ -115,6 +113,8 @@ Eigen::Matrix2d inertia_at(const PlanarArmParams& p, double c2) noexcept {
        h12, h22;
   return H;
 }
+
+namespace {
 
 Eigen::Vector2d bias_at(const PlanarArmParams& p, const LinkAngles& a,
                         const Eigen::Vector2d& qdot) noexcept {
@@ -137,7 +137,7 @@ Eigen::Vector2d bias_at(const PlanarArmParams& p, const LinkAngles& a,
 }  // namespace
 
 Eigen::Matrix2d inertia(const PlanarArmParams& p, const Eigen::Vector2d& q) noexcept {
-  return inertia_at(p, std::cos(q(1)));
+  return inertia_from_cos(p, std::cos(q(1)));
 }
 
 Eigen::Vector2d bias(const PlanarArmParams& p, const Eigen::Vector2d& q,
@@ -172,8 +172,38 @@ void PlanarArm::jdot_qdot(const ConstVec& q, const ConstVec& qdot, ModelData& da
 void PlanarArm::dynamics(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept {
   // One set of sines and cosines serves both H and C.
   const LinkAngles a(Eigen::Vector2d(q(0), q(1)));
-  data.H = planar_arm::inertia_at(p_, a.c2);
+  data.H = planar_arm::inertia_from_cos(p_, a.c2);
   data.C = planar_arm::bias_at(p_, a, Eigen::Vector2d(qdot(0), qdot(1)));
+}
+
+void PlanarArm::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const ConstVec& tau,
+                                 ModelData& /*data*/, Eigen::Ref<Eigen::VectorXd> qddot) const noexcept {
+  // H and C as dynamics() forms them. Without gravity only the elbow angle's sin and cos
+  // enter (C's gravity part is exactly 0), so one sincos replaces two.
+  const double c2 = std::cos(q(1));
+  const double s2 = std::sin(q(1));
+  const Eigen::Matrix2d H = planar_arm::inertia_from_cos(p_, c2);
+  const double q1d = qdot(0);
+  const double q2d = qdot(1);
+  const double h = p_.m2 * p_.l1 * p_.lc2 * s2;
+  double c_1 = -h * (2.0 * q1d * q2d + q2d * q2d);
+  double c_2 = h * q1d * q1d;
+  if (p_.gravity.x() != 0.0 || p_.gravity.y() != 0.0) {
+    const Eigen::Vector2d c = planar_arm::bias_at(p_, LinkAngles(Eigen::Vector2d(q(0), q(1))),
+                                                     Eigen::Vector2d(q1d, q2d));
+    c_1 = c(0);
+    c_2 = c(1);
+  }
+  // qddot = H^-1 (tau - C) by the 2 x 2 inverse, H^-1 = [h22 -h12; -h12 h11] / det: one
+  // division where a Cholesky solve chains two square roots and five divisions (the step's
+  // critical path). det = h11 h22 - h12^2 = (I1 + m1 lc1^2 + m2 l1^2)(I2 + m2 lc2^2)
+  // - (m2 l1 lc2 c2)^2 > 0 unless link 2 has no inertia about its joint (I2 = lc2 = 0),
+  // where H is singular for any method (the run then ends as non-finite).
+  const double r1 = tau(0) - c_1;
+  const double r2 = tau(1) - c_2;
+  const double inv_det = 1.0 / (H(0, 0) * H(1, 1) - H(0, 1) * H(0, 1));
+  qddot(0) = (H(1, 1) * r1 - H(0, 1) * r2) * inv_det;
+  qddot(1) = (H(0, 0) * r2 - H(0, 1) * r1) * inv_det;
 }
 
 double PlanarArm::potential_energy(const ConstVec& q) const noexcept {

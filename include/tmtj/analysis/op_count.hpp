@@ -560,7 +560,8 @@ inline OpCounts expected_law_ops(CountedLaw law, int n, GainPath gains, Sizing s
       detail::vsolve(c, N);                        // J^-T C
       detail::matvec(c, N, gemv, Acc::accumulate);  // Chat -= Hhat Jdot qdot
       detail::matvec(c, N, gemv, Acc::accumulate);  // F = Chat; F += Hhat u
-      break;
+      detail::matvec(c, N, gemv, Acc::assign);      // Q = J^T F (Eigen's product)
+      return c;
     case CountedLaw::mb_joint_space:
       detail::lu(c, N);
       c.add += 2 * N;                               // u += xddot_des; u -= Jdot qdot
@@ -569,7 +570,9 @@ inline OpCounts expected_law_ops(CountedLaw law, int n, GainPath gains, Sizing s
       detail::vsolve(c, N);                         // F = J^-T Q
       return c;                                     // no J^T F: Q is already there
   }
-  detail::matvec(c, N, gemv, Acc::assign);  // Q = J^T F
+  // TJ, MTJ, TMTJ: Q = J^T F as N column dot products of length N at every size
+  // (write_transpose_command in control/step_guard.hpp), not Eigen's product kernel.
+  detail::matvec(c, N, false, Acc::assign);
   return c;
 }
 
@@ -651,10 +654,12 @@ std::string op_count_report() {
         "| MB task space (2 <= N <= 4) | full | 2N^3 + s2 + 8N^2 - N | 2N^3 + s2 + 9N^2 - 3N | s1 + 3N | 0 | N(N+1)/2 + N^2 abs |\n"
         "| MB joint space | diagonal | s2 + 3N^2 | s2 + 4N^2 | s1 + 2N | 0 | N(N+1)/2 + N^2 abs |\n"
         "| MB joint space | full | s2 + 5N^2 - 2N | s2 + 6N^2 - 2N | s1 + 2N | 0 | N(N+1)/2 + N^2 abs |\n\n"
-        "Outside those ranges the same building blocks apply with Eigen's kernels: at N = 8 (and\n"
-        "for every dynamic-size instantiation) Eigen switches matrix-vector products to its\n"
-        "GEMV kernel (N^2 + N + 2 mul, N^2 + N add per product: it scales by alpha and\n"
-        "accumulates onto the destination), and MB's solves with N right-hand sides are cut in\n"
+        "TJ, MTJ and TMTJ form J^T F as N column dot products at every size (step_guard.hpp's\n"
+        "write_transpose_command). Outside those ranges the other products use Eigen's\n"
+        "kernels: at N = 8 (and for every dynamic-size instantiation) Eigen switches\n"
+        "matrix-vector products (full gains, MB) to its GEMV kernel (N^2 + N + 2 mul, N^2 + N\n"
+        "add per product: it scales by alpha and accumulates onto the destination), and MB's\n"
+        "solves with N right-hand sides are cut in\n"
         "panels of 4 with a GEBP update below each panel for N >= 5 (`expected_law_ops()` in\n"
         "op_count.hpp spells out every term; tests/test_op_count.cpp checks it for N = 1..8).\n"
         "Guards: the finiteness check of inputs and outputs sums x - x over each block (0\n"
@@ -693,8 +698,9 @@ std::string op_count_report() {
   }
 
   os << "## Dynamic-size instantiation (Eigen::Dynamic), counted, mul / add\n\n"
-        "The same laws with run-time sizes go through Eigen's GEMV kernels (above): a few more\n"
-        "multiplications per matrix-vector product than the fixed-size types.\n\n"
+        "The same laws with run-time sizes: J^T F as at fixed sizes; the other matrix-vector\n"
+        "products (full gains, MB) go through Eigen's GEMV kernel (above), a few more\n"
+        "multiplications per product than the fixed-size types.\n\n"
         "| law, gains | N = 1 | 2 | 3 | 4 | 5 | 6 | 7 | 8 |\n"
         "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (CountedLaw l : kCountedLaws) {

@@ -72,7 +72,20 @@ class ButterworthLowpass2 {
   /// y = filter(x) for every channel at once; advances the state. x and y must be distinct.
   template <typename X, typename Y>
   void step(const Eigen::MatrixBase<X>& x, Eigen::MatrixBase<Y>& y) noexcept {
+    output(x, y);
+    advance(x, y);
+  }
+
+  /// The first half of step(): y = filter(x), the state untouched. A caller that may reject
+  /// the step (TMTJ on a non-finite command) computes y first and advances only on success.
+  template <typename X, typename Y>
+  void output(const Eigen::MatrixBase<X>& x, Eigen::MatrixBase<Y>& y) const noexcept {
     y.array() = Scalar(c_.b0) * x.array() + state_.z1.array();
+  }
+
+  /// The second half of step(): advances the state with the x and y of output(x, y).
+  template <typename X, typename Y>
+  void advance(const Eigen::MatrixBase<X>& x, const Eigen::MatrixBase<Y>& y) noexcept {
     state_.z1.array() = Scalar(c_.b1) * x.array() - Scalar(c_.a1) * y.array() + state_.z2.array();
     state_.z2.array() = Scalar(c_.b2) * x.array() - Scalar(c_.a2) * y.array();
   }

@@ -67,8 +67,8 @@ class MtjLaw {
                         in.edot.array().abs() * inv_edot_max_.array())).exp();
     gains_.apply(in.e, in.edot, out.F);
     out.F.array() += out.Kt.array() * f_prev_.array();
-    out.Q.noalias() = in.J.transpose() * out.F;
-    if (!detail::output_finite(out)) return detail::safe_output(out, Status::NonFiniteOutput);
+    if (!detail::write_transpose_command(in.J, out))
+      return detail::safe_output(out, Status::NonFiniteOutput);
     f_prev_ = out.F;
     return Status::Ok;
   }

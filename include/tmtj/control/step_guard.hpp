@@ -58,4 +58,25 @@ bool output_finite(const LawOutput<N, M, S>& out) noexcept {
   return all_finite(out.Q) && all_finite(out.F);
 }
 
+/// The transpose-Jacobian laws' last step: Q = J^T F into `out.Q`, and whether Q and F are
+/// finite (the same x - x sums as output_finite(), so the same arithmetic).
+///
+/// Each Q_j = J.col(j) . F is checked in a register as it is stored. Reading out.Q back as a
+/// vector after it was written one scalar at a time cannot be served from the store buffer
+/// (a store-to-load forwarding stall: about half of a TJ N = 2 step). For the laws' sizes the
+/// column dots are also faster than Eigen's general matrix-vector kernel at run-time sizes.
+template <int N, int M, typename S, typename JacobianT>
+bool write_transpose_command(const Eigen::MatrixBase<JacobianT>& J, LawOutput<N, M, S>& out) noexcept {
+  const Eigen::Index n = J.cols();
+  S q = J.col(0).dot(out.F);
+  out.Q(0) = q;
+  S acc = q - q;
+  for (Eigen::Index j = 1; j < n; ++j) {
+    q = J.col(j).dot(out.F);
+    out.Q(j) = q;
+    acc += q - q;
+  }
+  return acc == S(0) && all_finite(out.F);
+}
+
 }  // namespace tmtj::detail

@@ -44,9 +44,9 @@ class TjLaw {
     const Status s = detail::check_task_input(in, out, n_, gains_.size());
     if (s != Status::Ok) return detail::safe_output(out, s);
     gains_.apply(in.e, in.edot, out.F);
-    out.Q.noalias() = in.J.transpose() * out.F;
     out.Kt.setZero();
-    if (!detail::output_finite(out)) return detail::safe_output(out, Status::NonFiniteOutput);
+    if (!detail::write_transpose_command(in.J, out))
+      return detail::safe_output(out, Status::NonFiniteOutput);
     return Status::Ok;
   }
 

@@ -74,7 +74,6 @@ class TmtjLaw {
     f_prev_.setZero(m);
     work_.setZero(m);
     filtered_.setZero(m);
-    saved_ = filter_.state();
   }
 
   /// One control period. noexcept, allocation-free.
@@ -82,27 +81,24 @@ class TmtjLaw {
     const Status s = detail::check_task_input(in, out, n_, gains_.size());
     if (s != Status::Ok) return detail::safe_output(out, s);
     gains_.apply(in.e, in.edot, out.F);  // u, kept in F until the memory term is added
-
-    // a_i = |u_i / (r F_prev_i)|, then k_i = exp(-a_i^s); k_i = 0 where F_prev_i = 0 (the
-    // select discards the inf or NaN the division gives there).
-    // (The exp is evaluated on its own: Eigen vectorises it there, not inside a select.)
+    // a_i = |u_i / (r F_prev_i)|, then k_i = exp(-a_i^s); k_i = 0 where F_prev_i = 0.
+    // Eigen 3.4 does not vectorise select() (nor an exp inside one), so the select runs only
+    // in the rare step with a zero in F_prev (the first, and after reset()); it discards the
+    // inf or NaN the division gave there.
     work_.array() = (out.F.array() * inv_r_ / f_prev_.array()).abs();
     raise_to_s(work_);
     work_.array() = (-work_.array()).exp();
-    out.Kt.array() = (f_prev_.array() == Scalar(0)).select(Scalar(0), work_.array());
-
+    if (has_zero(f_prev_)) work_.array() = (f_prev_.array() == Scalar(0)).select(Scalar(0), work_.array());
     if (params_.filter) {
-      saved_ = filter_.state();
-      filter_.step(out.Kt, filtered_);
+      filter_.output(work_, filtered_);  // the filter advances once the step is accepted
       out.Kt.array() = filtered_.array().max(Scalar(0)).min(Scalar(1));
+    } else {
+      out.Kt = work_;
     }
-
     out.F.array() += out.Kt.array() * f_prev_.array();
-    out.Q.noalias() = in.J.transpose() * out.F;
-    if (!detail::output_finite(out)) {
-      if (params_.filter) filter_.set_state(saved_);
+    if (!detail::write_transpose_command(in.J, out))
       return detail::safe_output(out, Status::NonFiniteOutput);
-    }
+    if (params_.filter) filter_.advance(work_, filtered_);
     f_prev_ = out.F;
     return Status::Ok;
   }
@@ -134,11 +130,18 @@ class TmtjLaw {
     }
   }
 
+  // Whether any entry of v is exactly 0 (M scalar compares; F_prev was stored as a vector
+  // last step, and scalar loads of a vector store are forwarded).
+  static bool has_zero(const typename Shapes::TaskVector& v) noexcept {
+    bool zero = false;
+    for (Eigen::Index i = 0; i < v.size(); ++i) zero |= v(i) == Scalar(0);
+    return zero;
+  }
+
   Params params_;
   TaskGains<M, Scalar> gains_;
   Eigen::Index n_;
   ButterworthLowpass2<M, Scalar> filter_;
-  typename ButterworthLowpass2<M, Scalar>::State saved_;  // filter state before this step
   Scalar inv_r_{};
   Power power_ = Power::general;
   typename Shapes::TaskVector f_prev_;    // F_{t-dt}

@@ -61,6 +61,10 @@ class MobileArm final : public Model {
   void kinematics(const ConstVec& q, ModelData& data) const noexcept override;
   void jdot_qdot(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept override;
   void dynamics(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept override;
+  /// Closed form: H and C from one set of sines and cosines, qddot by the 3 x 3 cofactor
+  /// inverse (one division). `data` is not used.
+  void forward_dynamics(const ConstVec& q, const ConstVec& qdot, const ConstVec& tau,
+                        ModelData& data, Eigen::Ref<Eigen::VectorXd> qddot) const noexcept override;
   double potential_energy(const ConstVec& q) const noexcept override;
 
  private:

@@ -74,6 +74,13 @@ class Model {
   /// Writes `data.H` = H(q) and `data.C` = C(q, qdot).
   virtual void dynamics(const ConstVec& q, const ConstVec& qdot,
                         ModelData& data) const noexcept = 0;
+  /// Forward dynamics: qddot = H(q)^-1 (tau - C(q, qdot)) ((n x 1), sized), the joint
+  /// accelerations under the generalized forces tau ((n x 1)), as Pinocchio's aba. What a
+  /// plant integrates. Default: dynamics() into `data`, then a Cholesky solve (fixed-size for
+  /// n <= 3, in place of data.H above): data.H and data.C are overwritten. Models with a
+  /// cheaper closed form override it (PlanarArm). noexcept, allocation-free.
+  virtual void forward_dynamics(const ConstVec& q, const ConstVec& qdot, const ConstVec& tau,
+                                ModelData& data, Eigen::Ref<Eigen::VectorXd> qddot) const noexcept;
   /// Potential energy V(q) in J (gravity only; zero without gravity). C(q, 0) = dV/dq.
   virtual double potential_energy(const ConstVec& q) const noexcept = 0;
 

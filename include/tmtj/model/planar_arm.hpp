@@ -45,6 +45,8 @@ Eigen::Vector2d jdot_qdot(const PlanarArmParams& p, const Eigen::Vector2d& q,
                           const Eigen::Vector2d& qdot) noexcept;
 /// (2 x 2) joint-space inertia H(q), kg m^2.
 Eigen::Matrix2d inertia(const PlanarArmParams& p, const Eigen::Vector2d& q) noexcept;
+/// (2 x 2) H from c2 = cos q2 alone (H depends on q only through it), kg m^2.
+Eigen::Matrix2d inertia_from_cos(const PlanarArmParams& p, double c2) noexcept;
 /// (2 x 1) C(q, qdot): Coriolis, centripetal and gravity torques, N m.
 Eigen::Vector2d bias(const PlanarArmParams& p, const Eigen::Vector2d& q,
                      const Eigen::Vector2d& qdot) noexcept;
@@ -70,6 +72,10 @@ class PlanarArm final : public Model {
   void kinematics(const ConstVec& q, ModelData& data) const noexcept override;
   void jdot_qdot(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept override;
   void dynamics(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept override;
+  /// Closed form: H and C from one sin/cos pair of q2 (and of q1 only with gravity), then
+  /// qddot by the 2 x 2 inverse (one division). `data` is not used.
+  void forward_dynamics(const ConstVec& q, const ConstVec& qdot, const ConstVec& tau,
+                        ModelData& data, Eigen::Ref<Eigen::VectorXd> qddot) const noexcept override;
   double potential_energy(const ConstVec& q) const noexcept override;
 
  private:

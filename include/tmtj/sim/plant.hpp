@@ -17,7 +17,6 @@
 /// the simulator then ends the run as non-finite at the next sample. One plant per run: a plant
 /// holds the scratch of its integration.
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <string_view>
 
@@ -42,27 +41,37 @@ class Plant {
 };
 
 /// Classical RK4 of the closed-form dynamics H(q) qddot + C(q, qdot) = Q_a of a `Model`,
-/// qddot by a Cholesky solve (H is symmetric positive definite), the energy integral E an extra
-/// state of the same RK4 steps. The model must outlive the plant.
+/// qddot from `Model::forward_dynamics` (a Cholesky solve by default; H is symmetric positive
+/// definite), the energy integral E an extra state of the same RK4 steps. For 2 and 3 joints
+/// the state and the RK4 stages are fixed-size (on the stack, no run-time-size loops). The
+/// model must outlive the plant.
 class ClosedFormRk4Plant final : public Plant {
  public:
   explicit ClosedFormRk4Plant(const Model& model);
-
   std::string_view name() const noexcept override { return "rk4"; }
   Eigen::Index dof() const noexcept override { return n_; }
   bool advance(Eigen::Ref<Eigen::VectorXd> y, const Eigen::Ref<const Eigen::VectorXd>& q_applied,
                double t, double dt, int substeps) noexcept override;
-
   /// dy/dt = (qdot, H^-1 (Q_a - C), sum |Q_a qdot|) at y with Q_a held (both sized already).
-  void derivative(const Eigen::VectorXd& y, Eigen::VectorXd& dydt) noexcept;
+  template <typename Vec>
+  void derivative(const Vec& y, Vec& dydt) noexcept {
+    const auto q = y.head(n_);
+    const auto qdot = y.segment(n_, n_);
+    model_.forward_dynamics(q, qdot, q_applied_, data_, dydt.segment(n_, n_));
+    dydt.head(n_) = qdot;
+    dydt(2 * n_) = (q_applied_.array() * qdot.array()).abs().sum();  // power into the joints
+  }
 
  private:
+  /// advance() with a state of compile-time size D = 2n + 1 (or Dynamic).
+  template <int D>
+  bool advance_sized(Eigen::Ref<Eigen::VectorXd> y, double t, double h, int substeps) noexcept;
+
   const Model& model_;
   Eigen::Index n_;
   ModelData data_;              // model terms inside the RK4 stages
-  Eigen::LLT<Eigen::MatrixXd> llt_;
-  Rk4Workspace rk4_;
-  Eigen::VectorXd y_;           // (2n + 1) working copy of the state
+  Rk4Workspace rk4_;            // stages of the run-time-sized path (n > 3)
+  Eigen::VectorXd y_;           // (2n + 1) working copy of the state (n > 3)
   Eigen::VectorXd q_applied_;   // (n) Q_a held over the period
 };
 

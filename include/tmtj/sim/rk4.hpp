@@ -9,21 +9,22 @@
 
 namespace tmtj {
 
-/// Stage vectors of one RK4 step, sized once for a state of dimension d.
-struct Rk4Workspace {
-  Eigen::VectorXd k1, k2, k3, k4, y_stage;
-  explicit Rk4Workspace(Eigen::Index d = 0)
-      : k1(Eigen::VectorXd::Zero(d)),
-        k2(Eigen::VectorXd::Zero(d)),
-        k3(Eigen::VectorXd::Zero(d)),
-        k4(Eigen::VectorXd::Zero(d)),
-        y_stage(Eigen::VectorXd::Zero(d)) {}
+/// Stage vectors of one RK4 step for a state of type `Vec` (a column vector, fixed-size or
+/// `Eigen::VectorXd`), sized once for dimension d.
+template <typename Vec>
+struct BasicRk4Workspace {
+  Vec k1, k2, k3, k4, y_stage;
+  explicit BasicRk4Workspace(Eigen::Index d = Vec::SizeAtCompileTime == Eigen::Dynamic ? 0 : Vec::SizeAtCompileTime)
+      : k1(Vec::Zero(d)), k2(Vec::Zero(d)), k3(Vec::Zero(d)), k4(Vec::Zero(d)), y_stage(Vec::Zero(d)) {}
 };
 
+/// The run-time-sized workspace.
+using Rk4Workspace = BasicRk4Workspace<Eigen::VectorXd>;
+
 /// Advances y by one step h. `f(t, y, dydt)` writes the derivative into dydt (already sized)
-/// and must not allocate.
-template <typename Derivative>
-void rk4_step(Derivative&& f, double t, double h, Eigen::VectorXd& y, Rk4Workspace& ws) {
+/// and must not allocate. With a fixed-size `Vec` the stages live inline (no heap at all).
+template <typename Derivative, typename Vec>
+void rk4_step(Derivative&& f, double t, double h, Vec& y, BasicRk4Workspace<Vec>& ws) {
   f(t, y, ws.k1);
   ws.y_stage = y + (0.5 * h) * ws.k1;
   f(t + 0.5 * h, ws.y_stage, ws.k2);
