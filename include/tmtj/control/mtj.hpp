@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 #include <string_view>
 
+#include "tmtj/control/array_exp.hpp"
 #include "tmtj/control/law_io.hpp"
 #include "tmtj/control/status.hpp"
 #include "tmtj/control/step_guard.hpp"
@@ -62,9 +63,9 @@ class MtjLaw {
     const Status s = detail::check_task_input(in, out, n_, gains_.size());
     if (s != Status::Ok) return detail::safe_output(out, s);
     // Switching gain (eq 11.11), then F = Kp e + Kd edot + Kt F_prev (eqs 11.9, 11.10).
-    using std::exp;
-    out.Kt.array() = (-(in.e.array().abs() * inv_e_max_.array() +
-                        in.edot.array().abs() * inv_edot_max_.array())).exp();
+    detail::array_exp(-(in.e.array().abs() * inv_e_max_.array() +
+                        in.edot.array().abs() * inv_edot_max_.array()),
+                      out.Kt);
     gains_.apply(in.e, in.edot, out.F);
     out.F.array() += out.Kt.array() * f_prev_.array();
     if (!detail::write_transpose_command(in.J, out))

@@ -25,6 +25,7 @@
 #include <Eigen/Core>
 #include <string_view>
 
+#include "tmtj/control/array_exp.hpp"
 #include "tmtj/control/butterworth.hpp"
 #include "tmtj/control/law_io.hpp"
 #include "tmtj/control/status.hpp"
@@ -87,7 +88,7 @@ class TmtjLaw {
     // inf or NaN the division gave there.
     work_.array() = (out.F.array() * inv_r_ / f_prev_.array()).abs();
     raise_to_s(work_);
-    work_.array() = (-work_.array()).exp();
+    detail::array_exp(-work_.array(), work_);
     if (has_zero(f_prev_)) work_.array() = (f_prev_.array() == Scalar(0)).select(Scalar(0), work_.array());
     if (params_.filter) {
       filter_.output(work_, filtered_);  // the filter advances once the step is accepted
