@@ -387,7 +387,7 @@ def main(argv):
         w("MB needs a square J, so its MuJoCo-terms step is measured on the 3-DoF mobile arm,")
         w("beside the same step with the closed-form terms. `plant/<robot>/<rk4|mujoco>`: one")
         w("control period of the plant (10 ms for the chapter's robots, 1 ms for the Panda): our")
-        w("RK4 of the model's H, C against MuJoCo's own mj_step RK4.")
+        w("RK4 of the model's forward dynamics against MuJoCo's own mj_step RK4.")
         w("")
         w("| benchmark | median | cv |")
         w("| --- | --- | --- |")
