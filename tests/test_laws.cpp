@@ -133,7 +133,8 @@ typename Law::Params chapter_params(Eigen::Index m) {
   return p;
 }
 
-TmtjLaw<>::Params unfiltered(TmtjLaw<>::Params p) {
+template <typename P>
+P unfiltered(P p) {
   p.filter = false;
   return p;
 }
@@ -1595,22 +1596,26 @@ TEST(Controller, KindNameAndNeedsDynamics) {
   EXPECT_EQ(out.Kt.size(), 2);
 }
 
-template <class Law>
-void controller_equals_direct(const Law& proto) {
-  Law direct = proto;
-  Controller c{Law(proto)};
+/// Steps a Controller holding `proto` and `direct` side by side on the same samples (a bad
+/// one, a reset): the controller's output must equal `direct`'s bit for bit. `direct` is the
+/// law the controller really runs: `proto` itself, or its fixed-size twin for N = M = 2, 3.
+template <class Proto, class Law>
+void controller_equals_direct(const Proto& proto, Law direct) {
+  Controller c{Proto(proto)};
   Controller::Input in = c.make_input();
   Controller::Output out = c.make_output();
   auto din = direct.make_input();
   auto dout = direct.make_output();
   for (int k = 0; k < 60; ++k) {
     fill_sample(in, k);
+    din.e = in.e;
+    din.edot = in.edot;
+    din.J = in.J;
     if constexpr (requires { din.H; }) {
-      din = in;
-    } else {
-      din.e = in.e;
-      din.edot = in.edot;
-      din.J = in.J;
+      din.xddot_des = in.xddot_des;
+      din.H = in.H;
+      din.C = in.C;
+      din.jdot_qdot = in.jdot_qdot;
     }
     if (k == 20) {  // a bad sample goes through the same path
       in.e(0) = kNaN;
@@ -1630,12 +1635,68 @@ void controller_equals_direct(const Law& proto) {
   }
 }
 
+template <class Law>
+void controller_equals_direct(const Law& proto) {
+  controller_equals_direct(proto, proto);
+}
+
 TEST(Controller, UpdateEqualsDirectUpdate) {
+  // N != M and N = M = 4: the run-time-sized law itself.
   controller_equals_direct(TjLaw<>(chapter_params<TjLaw<>>(2), 3));
-  controller_equals_direct(MtjLaw<>(chapter_params<MtjLaw<>>(3), 3));
-  controller_equals_direct(TmtjLaw<>(chapter_params<TmtjLaw<>>(3), 3));
-  controller_equals_direct(TmtjLaw<>(unfiltered(chapter_params<TmtjLaw<>>(2)), 2));
-  controller_equals_direct(MbLaw<>(chapter_params<MbLaw<>>(3), 3));
+  controller_equals_direct(MtjLaw<>(chapter_params<MtjLaw<>>(4), 4));
+  controller_equals_direct(TmtjLaw<>(chapter_params<TmtjLaw<>>(4), 4));
+  controller_equals_direct(MbLaw<>(chapter_params<MbLaw<>>(4), 4));
+  EXPECT_FALSE(Controller(TmtjLaw<>(chapter_params<TmtjLaw<>>(4), 4)).fixed_size());
+  // N = M = 2, 3: the fixed-size twin, from the same parameters.
+  controller_equals_direct(TjLaw<>(chapter_params<TjLaw<>>(2), 2), TjLaw<2, 2>(chapter_params<TjLaw<2, 2>>(2)));
+  controller_equals_direct(MtjLaw<>(chapter_params<MtjLaw<>>(3), 3), MtjLaw<3, 3>(chapter_params<MtjLaw<3, 3>>(3)));
+  controller_equals_direct(TmtjLaw<>(chapter_params<TmtjLaw<>>(3), 3), TmtjLaw<3, 3>(chapter_params<TmtjLaw<3, 3>>(3)));
+  controller_equals_direct(TmtjLaw<>(unfiltered(chapter_params<TmtjLaw<>>(2)), 2),
+                           TmtjLaw<2, 2>(unfiltered(chapter_params<TmtjLaw<2, 2>>(2))));
+  controller_equals_direct(MbLaw<>(chapter_params<MbLaw<>>(3), 3), MbLaw<3, 3>(chapter_params<MbLaw<3, 3>>(3)));
+  EXPECT_TRUE(Controller(TmtjLaw<>(chapter_params<TmtjLaw<>>(3), 3)).fixed_size());
+}
+
+// The fixed-size twin a Controller runs for N = M = 2, 3 computes what the run-time-sized law
+// computes, up to rounding (Eigen's fixed- and dynamic-size kernels sum in different orders).
+TEST(Controller, FixedSizeTwinMatchesTheDynamicLaw) {
+  auto check = [](auto proto) {
+    using Law = decltype(proto);
+    Law direct = proto;
+    Controller c{Law(proto)};
+    ASSERT_TRUE(c.fixed_size());
+    ASSERT_EQ(c.name(), Law::kName);
+    Controller::Input in = c.make_input();
+    Controller::Output out = c.make_output();
+    auto din = direct.make_input();
+    auto dout = direct.make_output();
+    for (int k = 0; k < 60; ++k) {
+      fill_sample(in, k);
+      if constexpr (requires { din.H; }) {
+        din = in;
+      } else {
+        din.e = in.e;
+        din.edot = in.edot;
+        din.J = in.J;
+      }
+      ASSERT_EQ(c.update(in, out), direct.update(din, dout)) << k;
+      const double scale = 1.0 + dout.Q.cwiseAbs().maxCoeff() + dout.F.cwiseAbs().maxCoeff();
+      EXPECT_LE((out.Q - dout.Q).cwiseAbs().maxCoeff(), 1e-12 * scale) << Law::kName << " " << k;
+      EXPECT_LE((out.F - dout.F).cwiseAbs().maxCoeff(), 1e-12 * scale) << Law::kName << " " << k;
+      EXPECT_LE((out.Kt - dout.Kt).cwiseAbs().maxCoeff(), 1e-12) << Law::kName << " " << k;
+      // MTJ and TMTJ store the F they returned; TJ and MB store nothing.
+      if (c.kind() == LawKind::mtj || c.kind() == LawKind::tmtj)
+        EXPECT_TRUE(same(c.stored_command(), out.F)) << k;
+      else
+        EXPECT_EQ(c.stored_command().size(), 0) << k;
+    }
+  };
+  for (Eigen::Index n : {2, 3}) {
+    check(TjLaw<>(chapter_params<TjLaw<>>(n), n));
+    check(MtjLaw<>(chapter_params<MtjLaw<>>(n), n));
+    check(TmtjLaw<>(chapter_params<TmtjLaw<>>(n), n));
+    check(MbLaw<>(chapter_params<MbLaw<>>(n), n));
+  }
 }
 
 TEST(Controller, MbMismatchedModelTermsThroughController) {

@@ -713,11 +713,7 @@ void fill_garbage(Eigen::DenseBase<D>& x, Rng& rng, double scale) {
 }
 
 /// The stored command of the law a controller holds (zero-size for TJ and MB).
-Eigen::VectorXd stored_command(const Controller& c) {
-  if (const auto* l = std::get_if<MtjLaw<>>(&c.law())) return l->stored_command();
-  if (const auto* l = std::get_if<TmtjLaw<>>(&c.law())) return l->stored_command();
-  return {};
-}
+Eigen::VectorXd stored_command(const Controller& c) { return c.stored_command(); }
 
 struct RobustnessTally {
   std::array<std::size_t, 5> by_status{};  // indexed by Status

@@ -3,9 +3,12 @@
 /// One run-time handle for any of the four laws, with run-time sizes: what a simulator or a
 /// scenario file drives when the law is chosen by name. It holds the law by value (no
 /// virtual dispatch, no heap per step) and gives every law the MB input, the superset: TJ,
-/// MTJ and TMTJ read only its task part (e, edot, J).
+/// MTJ and TMTJ read only its task part (e, edot, J). For 2 and 3 joints it runs the
+/// compile-time-sized law behind the same run-time-sized Input and Output.
 
 #include <optional>
+#include <type_traits>
+#include <utility>
 #include <string_view>
 #include <variant>
 
@@ -36,48 +39,165 @@ constexpr std::optional<LawKind> parse_law_kind(std::string_view name) noexcept 
   return std::nullopt;
 }
 
+/// The law held by a `Controller`, with run-time sizes.
+using AnyLaw = std::variant<TjLaw<>, MtjLaw<>, TmtjLaw<>, MbLaw<>>;
+
 class Controller {
  public:
   using Input = MbInput<Dynamic, Dynamic>;
   using Output = LawOutput<Dynamic, Dynamic>;
-  using Law = std::variant<TjLaw<>, MtjLaw<>, TmtjLaw<>, MbLaw<>>;
+  using Law = AnyLaw;
 
-  explicit Controller(Law law) : law_(std::move(law)) {}
+  /// Holds `law`. For N = M = 2 or 3 (the chapter's fixed-base and mobile-base robots) it
+  /// holds the same law with compile-time sizes instead, built from the same parameters:
+  /// the step then runs the fixed-size arithmetic (no run-time-size loops, about half the
+  /// time of the dynamic-size step) behind the same run-time-sized Input and Output.
+  explicit Controller(Law law) : impl_(choose(std::move(law))) {}
 
   /// One control period of the held law. noexcept, allocation-free.
   Status update(const Input& in, Output& out) noexcept {
-    return std::visit(
-        [&](auto& law) noexcept -> Status {
-          using L = std::decay_t<decltype(law)>;
-          if constexpr (std::is_same_v<L, MbLaw<>>) {
-            return law.update(in, out);
-          } else {
-            return law.update(static_cast<const TaskInput<>&>(in), out);
-          }
-        },
-        law_);
+    return std::visit([&](auto& held) noexcept { return held.update(in, out); }, impl_);
   }
-
   void reset() noexcept {
-    std::visit([](auto& law) noexcept { law.reset(); }, law_);
+    std::visit([](auto& held) noexcept { std::visit([](auto& law) noexcept { law.reset(); }, held.law); },
+               impl_);
   }
-
-  LawKind kind() const noexcept { return static_cast<LawKind>(law_.index()); }
+  LawKind kind() const noexcept {
+    return std::visit([](const auto& held) noexcept { return static_cast<LawKind>(held.law.index()); },
+                      impl_);
+  }
   std::string_view name() const noexcept { return to_string(kind()); }
   /// Whether the law reads the model terms (H, C, Jdot qdot, xddot_des): MB only.
   bool needs_dynamics() const noexcept { return kind() == LawKind::mb; }
   Eigen::Index joints() const noexcept {
-    return std::visit([](const auto& law) noexcept { return law.joints(); }, law_);
+    return std::visit(
+        [](const auto& held) noexcept { return std::visit([](const auto& l) noexcept { return l.joints(); }, held.law); },
+        impl_);
   }
   Eigen::Index task_dim() const noexcept {
-    return std::visit([](const auto& law) noexcept { return law.task_dim(); }, law_);
+    return std::visit(
+        [](const auto& held) noexcept { return std::visit([](const auto& l) noexcept { return l.task_dim(); }, held.law); },
+        impl_);
+  }
+  /// Whether the held law has compile-time sizes (N = M = 2 or 3).
+  bool fixed_size() const noexcept { return impl_.index() != 0; }
+  /// (M x 1) MTJ's and TMTJ's stored command F_{t-dt}; empty for TJ and MB.
+  Eigen::VectorXd stored_command() const {
+    return std::visit(
+        [](const auto& held) -> Eigen::VectorXd {
+          return std::visit(
+              [](const auto& l) -> Eigen::VectorXd {
+                if constexpr (requires { l.stored_command(); }) return l.stored_command();
+                return {};
+              },
+              held.law);
+        },
+        impl_);
   }
   Input make_input() const { return make_mb_input<Input>(joints(), task_dim()); }
   Output make_output() const { return make_law_output<Output>(joints(), task_dim()); }
-  const Law& law() const noexcept { return law_; }
 
  private:
-  Law law_;
+  /// The law with run-time sizes: the step passes the input straight through.
+  struct DynamicHeld {
+    AnyLaw law;
+    Status update(const Input& in, Output& out) noexcept {
+      return std::visit(
+          [&](auto& l) noexcept -> Status {
+            if constexpr (std::is_same_v<std::decay_t<decltype(l)>, MbLaw<>>) return l.update(in, out);
+            else return l.update(static_cast<const TaskInput<>&>(in), out);
+          },
+          law);
+    }
+  };
+
+  /// The law with compile-time sizes K x K and its own fixed-size input and output: the step
+  /// checks the run-time sizes, copies the input in (e, edot, J; MB also xddot_des, H, C,
+  /// Jdot qdot) and the output back.
+  template <int K>
+  struct FixedHeld {
+    std::variant<TjLaw<K, K>, MtjLaw<K, K>, TmtjLaw<K, K>, MbLaw<K, K>> law;
+    MbInput<K, K> in{};
+    LawOutput<K, K> out{};
+
+    Status update(const Input& din, Output& dout) noexcept {
+      const bool mb = law.index() == 3;
+      if (din.e.size() != K || din.edot.size() != K || din.J.rows() != K || din.J.cols() != K ||
+          dout.Q.size() != K || dout.F.size() != K || dout.Kt.size() != K ||
+          (mb && (din.xddot_des.size() != K || din.H.rows() != K || din.H.cols() != K ||
+                  din.C.size() != K || din.jdot_qdot.size() != K))) {
+        dout.Q.setZero();
+        dout.F.setZero();
+        dout.Kt.setZero();
+        return Status::SizeMismatch;
+      }
+      in.e = din.e;
+      in.edot = din.edot;
+      in.J = din.J;
+      if (mb) {
+        in.xddot_des = din.xddot_des;
+        in.H = din.H;
+        in.C = din.C;
+        in.jdot_qdot = din.jdot_qdot;
+      }
+      const Status s = std::visit(
+          [&](auto& l) noexcept -> Status {
+            if constexpr (std::is_same_v<std::decay_t<decltype(l)>, MbLaw<K, K>>) return l.update(in, out);
+            else return l.update(static_cast<const TaskInput<K, K>&>(in), out);
+          },
+          law);
+      dout.Q = out.Q;
+      dout.F = out.F;
+      dout.Kt = out.Kt;
+      return s;
+    }
+  };
+
+  using Impl = std::variant<DynamicHeld, FixedHeld<2>, FixedHeld<3>>;
+
+  /// The fixed-size twin of a run-time-sized law (same parameters, so the same checks pass).
+  template <int K>
+  static FixedHeld<K> to_fixed(const AnyLaw& law) {
+    FixedHeld<K> held{std::visit(
+        [](const auto& l) -> decltype(FixedHeld<K>::law) {
+          using L = std::decay_t<decltype(l)>;
+          const auto& p = l.params();
+          if constexpr (std::is_same_v<L, TjLaw<>>) {
+            return TjLaw<K, K>({p.kp, p.kd});
+          } else if constexpr (std::is_same_v<L, MtjLaw<>>) {
+            return MtjLaw<K, K>({p.kp, p.kd, p.e_max, p.edot_max});
+          } else if constexpr (std::is_same_v<L, TmtjLaw<>>) {
+            typename TmtjLaw<K, K>::Params f;
+            f.kp = p.kp;
+            f.kd = p.kd;
+            f.r = p.r;
+            f.s = p.s;
+            f.filter = p.filter;
+            f.cutoff_hz = p.cutoff_hz;
+            f.dt = p.dt;
+            return TmtjLaw<K, K>(f);
+          } else {
+            typename MbLaw<K, K>::Params f;
+            f.kp = p.kp;
+            f.kd = p.kd;
+            f.form = p.form == MbLaw<>::Form::task_space ? MbLaw<K, K>::Form::task_space
+                                                         : MbLaw<K, K>::Form::joint_space;
+            f.min_rcond = p.min_rcond;
+            return MbLaw<K, K>(f);
+          }
+        },
+        law)};
+    return held;
+  }
+
+  static Impl choose(AnyLaw law) {
+    const auto [n, m] = std::visit([](const auto& l) { return std::pair(l.joints(), l.task_dim()); }, law);
+    if (n == 2 && m == 2) return to_fixed<2>(law);
+    if (n == 3 && m == 3) return to_fixed<3>(law);
+    return DynamicHeld{std::move(law)};
+  }
+
+  Impl impl_;
 };
 
 }  // namespace tmtj
