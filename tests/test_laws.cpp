@@ -1596,6 +1596,21 @@ TEST(Controller, KindNameAndNeedsDynamics) {
   EXPECT_EQ(out.Kt.size(), 2);
 }
 
+/// Copies the controller's run-time-sized input into a law's own input (any sizes; the model
+/// terms only when the law reads them).
+template <typename In>
+void copy_input(const Controller::Input& from, In& to) {
+  to.e = from.e;
+  to.edot = from.edot;
+  to.J = from.J;
+  if constexpr (requires { to.H; }) {
+    to.xddot_des = from.xddot_des;
+    to.H = from.H;
+    to.C = from.C;
+    to.jdot_qdot = from.jdot_qdot;
+  }
+}
+
 /// Steps a Controller holding `proto` and `direct` side by side on the same samples (a bad
 /// one, a reset): the controller's output must equal `direct`'s bit for bit. `direct` is the
 /// law the controller really runs: `proto` itself, or its fixed-size twin for N = M = 2, 3.
@@ -1608,15 +1623,7 @@ void controller_equals_direct(const Proto& proto, Law direct) {
   auto dout = direct.make_output();
   for (int k = 0; k < 60; ++k) {
     fill_sample(in, k);
-    din.e = in.e;
-    din.edot = in.edot;
-    din.J = in.J;
-    if constexpr (requires { din.H; }) {
-      din.xddot_des = in.xddot_des;
-      din.H = in.H;
-      din.C = in.C;
-      din.jdot_qdot = in.jdot_qdot;
-    }
+    copy_input(in, din);
     if (k == 20) {  // a bad sample goes through the same path
       in.e(0) = kNaN;
       din.e(0) = kNaN;
@@ -1672,13 +1679,7 @@ TEST(Controller, FixedSizeTwinMatchesTheDynamicLaw) {
     auto dout = direct.make_output();
     for (int k = 0; k < 60; ++k) {
       fill_sample(in, k);
-      if constexpr (requires { din.H; }) {
-        din = in;
-      } else {
-        din.e = in.e;
-        din.edot = in.edot;
-        din.J = in.J;
-      }
+      copy_input(in, din);
       ASSERT_EQ(c.update(in, out), direct.update(din, dout)) << k;
       const double scale = 1.0 + dout.Q.cwiseAbs().maxCoeff() + dout.F.cwiseAbs().maxCoeff();
       EXPECT_LE((out.Q - dout.Q).cwiseAbs().maxCoeff(), 1e-12 * scale) << Law::kName << " " << k;
