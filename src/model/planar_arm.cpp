@@ -116,22 +116,29 @@ Eigen::Matrix2d inertia_from_cos(const PlanarArmParams& p, double c2) noexcept {
 
 namespace {
 
-Eigen::Vector2d bias_at(const PlanarArmParams& p, const LinkAngles& a,
-                        const Eigen::Vector2d& qdot) noexcept {
+/// Coriolis and centripetal torques; they depend on q only through s2 = sin q2.
+Eigen::Vector2d coriolis_at(const PlanarArmParams& p, double s2, const Eigen::Vector2d& qdot) noexcept {
   const double q1d = qdot(0);
   const double q2d = qdot(1);
-  // Coriolis and centripetal, h = m2 l1 lc2 s2 (= -dH12/dq2):
-  //   C1 = -h (2 q1d q2d + q2d^2),  C2 = h q1d^2
-  const double h = p.m2 * p.l1 * p.lc2 * a.s2;
-  // Gravity G = dV/dq with V = -g . (mA (c1, s1) + mB (c12, s12)), the first moments
-  // mA = m1 lc1 + m2 l1 and mB = m2 lc2:  d/dq (-g . (c, s)) = gx s - gy c.
+  // h = m2 l1 lc2 s2 (= -dH12/dq2):  C1 = -h (2 q1d q2d + q2d^2),  C2 = h q1d^2
+  const double h = p.m2 * p.l1 * p.lc2 * s2;
+  return Eigen::Vector2d(-h * (2.0 * q1d * q2d + q2d * q2d), h * q1d * q1d);
+}
+
+/// Gravity torques G = dV/dq with V = -g . (mA (c1, s1) + mB (c12, s12)), the first moments
+/// mA = m1 lc1 + m2 l1 and mB = m2 lc2:  d/dq (-g . (c, s)) = gx s - gy c.
+Eigen::Vector2d gravity_at(const PlanarArmParams& p, const LinkAngles& a) noexcept {
   const double gx = p.gravity.x();
   const double gy = p.gravity.y();
   const double mA = p.m1 * p.lc1 + p.m2 * p.l1;
   const double mB = p.m2 * p.lc2;
   const double g12 = mB * (gx * a.s12 - gy * a.c12);
-  const double g1 = mA * (gx * a.s1 - gy * a.c1) + g12;
-  return Eigen::Vector2d(-h * (2.0 * q1d * q2d + q2d * q2d) + g1, h * q1d * q1d + g12);
+  return Eigen::Vector2d(mA * (gx * a.s1 - gy * a.c1) + g12, g12);
+}
+
+Eigen::Vector2d bias_at(const PlanarArmParams& p, const LinkAngles& a,
+                        const Eigen::Vector2d& qdot) noexcept {
+  return coriolis_at(p, a.s2, qdot) + gravity_at(p, a);
 }
 
 }  // namespace
@@ -178,29 +185,26 @@ void PlanarArm::dynamics(const ConstVec& q, const ConstVec& qdot, ModelData& dat
 
 void PlanarArm::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const ConstVec& tau,
                                  ModelData& /*data*/, Eigen::Ref<Eigen::VectorXd> qddot) const noexcept {
-  // H and C as dynamics() forms them. Without gravity only the elbow angle's sin and cos
-  // enter (C's gravity part is exactly 0), so one sincos replaces two.
-  const double c2 = std::cos(q(1));
-  const double s2 = std::sin(q(1));
-  const Eigen::Matrix2d H = planar_arm::inertia_from_cos(p_, c2);
-  const double q1d = qdot(0);
-  const double q2d = qdot(1);
-  const double h = p_.m2 * p_.l1 * p_.lc2 * s2;
-  double c_1 = -h * (2.0 * q1d * q2d + q2d * q2d);
-  double c_2 = h * q1d * q1d;
+  // H and C as dynamics() forms them. Without gravity only the elbow angle enters (H through
+  // cos q2, C through sin q2), so one sincos replaces two.
+  const Eigen::Vector2d qd(qdot(0), qdot(1));
+  Eigen::Matrix2d H;
+  Eigen::Vector2d C;
   if (p_.gravity.x() != 0.0 || p_.gravity.y() != 0.0) {
-    const Eigen::Vector2d c = planar_arm::bias_at(p_, LinkAngles(Eigen::Vector2d(q(0), q(1))),
-                                                     Eigen::Vector2d(q1d, q2d));
-    c_1 = c(0);
-    c_2 = c(1);
+    const LinkAngles a(Eigen::Vector2d(q(0), q(1)));
+    H = planar_arm::inertia_from_cos(p_, a.c2);
+    C = planar_arm::bias_at(p_, a, qd);
+  } else {
+    H = planar_arm::inertia_from_cos(p_, std::cos(q(1)));
+    C = planar_arm::coriolis_at(p_, std::sin(q(1)), qd);
   }
   // qddot = H^-1 (tau - C) by the 2 x 2 inverse, H^-1 = [h22 -h12; -h12 h11] / det: one
   // division where a Cholesky solve chains two square roots and five divisions (the step's
   // critical path). det = h11 h22 - h12^2 = (I1 + m1 lc1^2 + m2 l1^2)(I2 + m2 lc2^2)
   // - (m2 l1 lc2 c2)^2 > 0 unless link 2 has no inertia about its joint (I2 = lc2 = 0),
   // where H is singular for any method (the run then ends as non-finite).
-  const double r1 = tau(0) - c_1;
-  const double r2 = tau(1) - c_2;
+  const double r1 = tau(0) - C(0);
+  const double r2 = tau(1) - C(1);
   const double inv_det = 1.0 / (H(0, 0) * H(1, 1) - H(0, 1) * H(0, 1));
   qddot(0) = (H(1, 1) * r1 - H(0, 1) * r2) * inv_det;
   qddot(1) = (H(0, 0) * r2 - H(0, 1) * r1) * inv_det;

@@ -58,9 +58,18 @@ class Controller {
   Status update(const Input& in, Output& out) noexcept {
     return std::visit([&](auto& held) noexcept { return held.update(in, out); }, impl_);
   }
+  /// f(law) on the held law, whichever its sizes.
+  template <typename F>
+  decltype(auto) visit_law(F&& f) const {
+    return std::visit([&](const auto& held) -> decltype(auto) { return std::visit(f, held.law); }, impl_);
+  }
+  template <typename F>
+  decltype(auto) visit_law(F&& f) {
+    return std::visit([&](auto& held) -> decltype(auto) { return std::visit(f, held.law); }, impl_);
+  }
+
   void reset() noexcept {
-    std::visit([](auto& held) noexcept { std::visit([](auto& law) noexcept { law.reset(); }, held.law); },
-               impl_);
+    visit_law([](auto& law) noexcept { law.reset(); });
   }
   LawKind kind() const noexcept {
     return std::visit([](const auto& held) noexcept { return static_cast<LawKind>(held.law.index()); },
@@ -70,29 +79,20 @@ class Controller {
   /// Whether the law reads the model terms (H, C, Jdot qdot, xddot_des): MB only.
   bool needs_dynamics() const noexcept { return kind() == LawKind::mb; }
   Eigen::Index joints() const noexcept {
-    return std::visit(
-        [](const auto& held) noexcept { return std::visit([](const auto& l) noexcept { return l.joints(); }, held.law); },
-        impl_);
+    return visit_law([](const auto& law) noexcept { return law.joints(); });
   }
   Eigen::Index task_dim() const noexcept {
-    return std::visit(
-        [](const auto& held) noexcept { return std::visit([](const auto& l) noexcept { return l.task_dim(); }, held.law); },
-        impl_);
+    return visit_law([](const auto& law) noexcept { return law.task_dim(); });
   }
   /// Whether the held law has compile-time sizes (N = M = 2 or 3).
   bool fixed_size() const noexcept { return impl_.index() != 0; }
-  /// (M x 1) MTJ's and TMTJ's stored command F_{t-dt}; empty for TJ and MB.
+  /// (M x 1) MTJ's and TMTJ's stored command F_{t-dt}; empty for TJ and MB. A copy (it
+  /// allocates): for inspection, not for the real-time loop.
   Eigen::VectorXd stored_command() const {
-    return std::visit(
-        [](const auto& held) -> Eigen::VectorXd {
-          return std::visit(
-              [](const auto& l) -> Eigen::VectorXd {
-                if constexpr (requires { l.stored_command(); }) return l.stored_command();
-                return {};
-              },
-              held.law);
-        },
-        impl_);
+    return visit_law([](const auto& law) -> Eigen::VectorXd {
+      if constexpr (requires { law.stored_command(); }) return law.stored_command();
+      return {};
+    });
   }
   Input make_input() const { return make_mb_input<Input>(joints(), task_dim()); }
   Output make_output() const { return make_law_output<Output>(joints(), task_dim()); }
@@ -167,23 +167,10 @@ class Controller {
           } else if constexpr (std::is_same_v<L, MtjLaw<>>) {
             return MtjLaw<K, K>({p.kp, p.kd, p.e_max, p.edot_max});
           } else if constexpr (std::is_same_v<L, TmtjLaw<>>) {
-            typename TmtjLaw<K, K>::Params f;
-            f.kp = p.kp;
-            f.kd = p.kd;
-            f.r = p.r;
-            f.s = p.s;
-            f.filter = p.filter;
-            f.cutoff_hz = p.cutoff_hz;
-            f.dt = p.dt;
-            return TmtjLaw<K, K>(f);
+            return TmtjLaw<K, K>({p.kp, p.kd, p.r, p.s, p.filter, p.cutoff_hz, p.dt});
           } else {
-            typename MbLaw<K, K>::Params f;
-            f.kp = p.kp;
-            f.kd = p.kd;
-            f.form = p.form == MbLaw<>::Form::task_space ? MbLaw<K, K>::Form::task_space
-                                                         : MbLaw<K, K>::Form::joint_space;
-            f.min_rcond = p.min_rcond;
-            return MbLaw<K, K>(f);
+            using Form = typename MbLaw<K, K>::Form;  // the same enumerators, another type
+            return MbLaw<K, K>({p.kp, p.kd, static_cast<Form>(p.form), p.min_rcond});
           }
         },
         law)};

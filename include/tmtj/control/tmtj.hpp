@@ -89,7 +89,7 @@ class TmtjLaw {
     work_.array() = (out.F.array() * inv_r_ / f_prev_.array()).abs();
     raise_to_s(work_);
     detail::array_exp(-work_.array(), work_);
-    if (has_zero(f_prev_)) work_.array() = (f_prev_.array() == Scalar(0)).select(Scalar(0), work_.array());
+    if ((f_prev_.array() == Scalar(0)).any()) work_.array() = (f_prev_.array() == Scalar(0)).select(Scalar(0), work_.array());
     if (params_.filter) {
       filter_.output(work_, filtered_);  // the filter advances once the step is accepted
       out.Kt.array() = filtered_.array().max(Scalar(0)).min(Scalar(1));
@@ -129,14 +129,6 @@ class TmtjLaw {
       case Power::two: a.array() = a.array().square(); break;
       case Power::general: a.array() = a.array().pow(Scalar(params_.s)); break;
     }
-  }
-
-  // Whether any entry of v is exactly 0 (M scalar compares; F_prev was stored as a vector
-  // last step, and scalar loads of a vector store are forwarded).
-  static bool has_zero(const typename Shapes::TaskVector& v) noexcept {
-    bool zero = false;
-    for (Eigen::Index i = 0; i < v.size(); ++i) zero |= v(i) == Scalar(0);
-    return zero;
   }
 
   Params params_;
