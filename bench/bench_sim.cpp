@@ -3,12 +3,16 @@
 /// on the chapter's robots, and batches of independent 20 s runs over 1 and 2 threads.
 ///   closedloop/<fixed_base|mobile_base>/<law>   control steps per second, one 20 s run per
 ///                                               iteration (construction not timed)
-///   closedloop_ref/fixed_base/tmtj              a fixed-size loop written here (same
-///                                               plant, law and RK4; no log, no noise):
-///                                               what the arithmetic alone allows
+///   closedloop_ref/fixed_base/tmtj              the same loop's arithmetic alone: the same
+///                                               model functions, law, RK4 and trajectory at
+///                                               fixed size; no log, no noise, no interfaces
 ///   batch/paper28/threads:T                     the 28 paper simulations (7 experiments of
 ///                                               docs/interpretations x 4 laws), 20 s each,
-///                                               construction included, over T threads
+///                                               construction included, over T threads; each
+///                                               thread hands its last run's log memory to
+///                                               its next run (Simulation's `storage`)
+///   batch/paper28_fresh_logs/threads:T          the same 28 with a new log allocated (and
+///                                               freed) by every run
 ///   batch/many112/threads:T                     4 seeds x the 28: 112 runs, over T threads
 
 #include <benchmark/benchmark.h>
@@ -19,8 +23,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <Eigen/Cholesky>
 
 #include "bench_util.hpp"
 #include "tmtj/control/controller.hpp"
@@ -118,13 +120,18 @@ std::vector<Experiment> experiments() {
   return v;
 }
 
-/// One run from construction to the end; returns the number of control steps done.
-Eigen::Index run_one(const Experiment& x, Law l, std::uint64_t seed) {
+/// One run from construction to the end; returns the number of control steps done. With
+/// `reuse`, the run takes over `spare`'s memory for its log and leaves its own log there (a
+/// sweep's pattern); without, each run allocates a new log and frees it at the end.
+Eigen::Index run_one(const Experiment& x, Law l, std::uint64_t seed, SimLog& spare, bool reuse) {
   Controller c = make_controller(l, x.model->dof());
   SimConfig cfg = x.config;
   cfg.seed = seed;
-  const SimResult r = simulate(*x.model, *x.path, c, cfg, x.q0, x.qdot0);
-  return r.log.samples;
+  SimResult r = simulate(*x.model, *x.path, c, cfg, x.q0, x.qdot0, nullptr,
+                         reuse ? std::move(spare) : SimLog{});
+  const Eigen::Index samples = r.log.samples;
+  if (reuse) spare = std::move(r.log);
+  return samples;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -150,16 +157,20 @@ void bench_closed_loop(benchmark::State& state, int experiment, Law l) {
   state.counters["target_steps_per_s"] = target ? kTargetClosedLoopStepsPerS : 0.0;
 }
 
-/// Fixed-size reference: the fixed-base arm, TmtjLaw<2>, the same RK4 with the plant's
-/// qddot from a 2 x 2 Cholesky solve, the energy state, the same trajectory; no log, no noise,
-/// no disturbance, no Model interface.
+/// Fixed-size reference: the fixed-base arm's loop with only its arithmetic. The same
+/// functions as the library's loop (PlanarArm's kinematics and forward dynamics, called on the
+/// concrete final class, so not through the Model interface; TmtjLaw<2, 2> itself, not the
+/// Controller; the same RK4 and energy state; the same trajectory), with everything that is
+/// not arithmetic removed: no log, no noise or disturbance branches, no run-time sizes. The
+/// gap between this and closedloop/fixed_base/tmtj is what the Simulation's bookkeeping costs.
 void bench_closed_loop_ref(benchmark::State& state) {
-  const PlanarArmParams p;
+  const PlanarArm& arm = robots().fixed;
   const PerturbedCircle& path = robots().circle;
   using V2 = Eigen::Vector2d;
   using V5 = Eigen::Matrix<double, 5, 1>;
   constexpr double dt = 0.01;
   constexpr int kSamples = 2001;
+  ModelData data = arm.make_data();
   std::int64_t steps = 0;
   double checksum = 0.0;
   for (auto _ : state) {
@@ -170,31 +181,25 @@ void bench_closed_loop_ref(benchmark::State& state) {
     y << 0.03, std::numbers::pi / 2, 1.5, -1.0, 0.0;
     V2 xd, xdd, xddd;
     V2 qa = V2::Zero();
-    auto f = [&](const V5& s) {
+    auto f = [&](double, const V5& s, V5& d) noexcept {
       const V2 q = s.head<2>(), qd = s.segment<2>(2);
-      const Eigen::Matrix2d H = planar_arm::inertia(p, q);
-      const V2 qdd = H.llt().solve(qa - planar_arm::bias(p, q, qd));
-      V5 d;
+      V2 qdd;
+      arm.forward_dynamics(q, qd, qa, data, qdd);
       d << qd, qdd, (qa.array() * qd.array()).abs().sum();
-      return d;
     };
+    BasicRk4Workspace<V5> ws;
     for (int k = 0; k < kSamples; ++k) {
       const double t = k * dt;
-      const V2 q = y.head<2>(), qd = y.segment<2>(2);
-      const V2 x = planar_arm::position(p, q);
-      in.J = planar_arm::jacobian(p, q);
+      arm.kinematics(y.head<2>(), data);
       path.evaluate(t, xd, xdd, xddd);
-      in.e = xd - x;
+      in.e = xd - data.x;
+      in.J = data.J;
       in.edot = xdd;
-      in.edot.noalias() -= in.J * qd;
+      in.edot.noalias() -= in.J * y.segment<2>(2);
       (void)law.update(in, out);
       qa = out.Q;
       if (k + 1 == kSamples) break;
-      const V5 k1 = f(y);
-      const V5 k2 = f(y + 0.5 * dt * k1);
-      const V5 k3 = f(y + 0.5 * dt * k2);
-      const V5 k4 = f(y + dt * k3);
-      y += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+      rk4_step(f, t, dt, y, ws);
     }
     checksum += y(0);
     steps += kSamples;
@@ -207,7 +212,7 @@ void bench_closed_loop_ref(benchmark::State& state) {
 
 /// `runs` copies of the 28 paper simulations (seed 7, 8, ...), each constructed and run,
 /// spread over `threads` std::threads pulling from one atomic counter. Real (wall) time.
-void bench_batch(benchmark::State& state, int copies) {
+void bench_batch(benchmark::State& state, int copies, bool reuse_logs = true) {
   const int threads = static_cast<int>(state.range(0));
   const std::vector<Experiment> xs = experiments();
   const int per_copy = static_cast<int>(xs.size()) * 4;
@@ -218,9 +223,11 @@ void bench_batch(benchmark::State& state, int copies) {
     std::atomic<std::int64_t> done_steps{0};
     auto worker = [&] {
       std::int64_t local = 0;
+      SimLog spare;  // one log's memory per thread, handed from run to run
       for (int i = next.fetch_add(1); i < total; i = next.fetch_add(1)) {
         const int copy = i / per_copy, j = i % per_copy;
-        local += run_one(xs[static_cast<std::size_t>(j / 4)], kLaws[j % 4], 7 + static_cast<std::uint64_t>(copy));
+        local += run_one(xs[static_cast<std::size_t>(j / 4)], kLaws[j % 4],
+                         7 + static_cast<std::uint64_t>(copy), spare, reuse_logs);
       }
       done_steps += local;
     };
@@ -234,7 +241,7 @@ void bench_batch(benchmark::State& state, int copies) {
   state.counters["runs"] = static_cast<double>(total);
   state.counters["threads"] = static_cast<double>(threads);
   state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
-  state.counters["target_ms"] = copies == 1 && threads == 1 ? kTargetPaperBatchMs : 0.0;
+  state.counters["target_ms"] = copies == 1 && threads == 1 && reuse_logs ? kTargetPaperBatchMs : 0.0;
 }
 
 [[maybe_unused]] const bool registered = [] {
@@ -248,6 +255,12 @@ void bench_batch(benchmark::State& state, int copies) {
   }
   benchmark::RegisterBenchmark("closedloop_ref/fixed_base/tmtj", bench_closed_loop_ref)
       ->Unit(benchmark::kMicrosecond);
+  // The fresh-log batch first: glibc adapts when it hands freed memory back to the kernel to
+  // what the process freed before, so after the other batches it would look cheaper than a
+  // program that runs a sweep from its start sees it.
+  benchmark::RegisterBenchmark("batch/paper28_fresh_logs",
+                               [](benchmark::State& s) { bench_batch(s, 1, false); })
+      ->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("batch/paper28", [](benchmark::State& s) { bench_batch(s, 1); })
       ->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("batch/many112", [](benchmark::State& s) { bench_batch(s, 4); })

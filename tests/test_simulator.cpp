@@ -749,6 +749,39 @@ TEST(Seeds, SameSeedGivesBitIdenticalLogs) {
   EXPECT_TRUE(bit_identical(a.log, b.log));
 }
 
+TEST(LogStorage, AReusedLogGivesTheSameRunAndKeepsItsMemory) {
+  // A run handed a finished run's log as `storage` records bit for bit what a run with a new
+  // log records, and, at equal sizes, writes into the same memory (no re-allocation).
+  const Rig s = fixed_base();
+  const SimConfig cfg = noisy_config(3);
+  Controller c = chapter_controller(LawKind::tmtj, 2, 2);
+  const SimResult fresh = run(s, c, cfg);
+  SimResult first = run(s, LawKind::mtj, SimConfig{});
+  const double* q_memory = first.log.q.data();
+  const std::uint8_t* status_memory = first.log.status.data();
+  SimResult reused =
+      tmtj::simulate(*s.model, *s.trajectory, c, cfg, s.q0, s.qdot0, nullptr, std::move(first.log));
+  EXPECT_TRUE(bit_identical(fresh.log, reused.log));
+  EXPECT_EQ(reused.log.q.data(), q_memory);
+  EXPECT_EQ(reused.log.status.data(), status_memory);
+
+  // A log of other sizes (the mobile base's 3 joints, a run that ended early with a shorter
+  // useful part) is re-sized and zeroed: nothing of the old run shows through.
+  const Rig mobile = mobile_base();
+  Controller c3 = chapter_controller(LawKind::tj, 3, 3);
+  SimResult other = run(mobile, c3, SimConfig{});
+  ASSERT_EQ(other.log.q.rows(), 3);
+  SimConfig short_cfg = cfg;
+  short_cfg.divergence_error = 1e-6;  // ends at the first sample
+  const SimResult short_fresh = run(s, c, short_cfg);
+  const SimResult short_reused =
+      tmtj::simulate(*s.model, *s.trajectory, c, short_cfg, s.q0, s.qdot0, nullptr,
+                     std::move(other.log));
+  ASSERT_TRUE(short_fresh.diverged);
+  EXPECT_TRUE(bit_identical(short_fresh.log, short_reused.log));
+  EXPECT_TRUE(short_reused.log.q.rightCols(2000).isZero(0.0));
+}
+
 TEST(Seeds, DifferentSeedsGiveDifferentNoise) {
   const Rig s = fixed_base();
   const SimResult a = run(s, LawKind::tmtj, noisy_config(1));

@@ -195,8 +195,13 @@ void PlanarArm::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const 
     H = planar_arm::inertia_from_cos(p_, a.c2);
     C = planar_arm::bias_at(p_, a, qd);
   } else {
-    H = planar_arm::inertia_from_cos(p_, std::cos(q(1)));
-    C = planar_arm::coriolis_at(p_, std::sin(q(1)), qd);
+    // One load of q2 before both calls lets the compiler fuse them into one sincos (reading
+    // q(1) again after the first call, which it cannot see through, kept them apart).
+    const double q2 = q(1);
+    const double c2 = std::cos(q2);
+    const double s2 = std::sin(q2);
+    H = planar_arm::inertia_from_cos(p_, c2);
+    C = planar_arm::coriolis_at(p_, s2, qd);
   }
   // qddot = H^-1 (tau - C) by the 2 x 2 inverse, H^-1 = [h22 -h12; -h12 h11] / det: one
   // division where a Cholesky solve chains two square roots and five divisions (the step's

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "tmtj/control/param_check.hpp"
 
@@ -28,6 +29,15 @@ std::uint64_t splitmix64(std::uint64_t x) noexcept {
   x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
   x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
   return x ^ (x >> 31);
+}
+
+/// log.col(k) = v for a 2- or 3-entry column: an element loop, where Eigen's run-time-sized
+/// copy first works out an aligned packet range (most of its cost at these lengths; the
+/// Simulation writes ten columns a step).
+template <typename Vec>
+void put_column(Eigen::MatrixXd& log, Eigen::Index k, const Vec& v) noexcept {
+  double* col = log.data() + k * log.rows();
+  for (Eigen::Index i = 0; i < log.rows(); ++i) col[i] = v(i);
 }
 
 constexpr std::uint64_t kNoiseStream = 1;
@@ -66,7 +76,7 @@ void SimConfig::validate(Eigen::Index joints) const {
 
 Simulation::Simulation(const Model& model, const Trajectory& trajectory, Controller& controller,
                        const SimConfig& config, const Eigen::VectorXd& q0,
-                       const Eigen::VectorXd& qdot0, Plant* plant)
+                       const Eigen::VectorXd& qdot0, Plant* plant, SimLog storage)
     : model_(model),
       trajectory_(trajectory),
       controller_(controller),
@@ -123,7 +133,8 @@ Simulation::Simulation(const Model& model, const Trajectory& trajectory, Control
   noise_rng_.seed(splitmix64(config_.seed ^ kNoiseStream));
   disturbance_rng_.seed(splitmix64(config_.seed ^ (kDisturbanceStream << 32)));
   result_.seed = config_.seed;
-  result_.log.allocate(n_, m_, samples_);
+  result_.log = std::move(storage);
+  result_.log.allocate(n_, m_, samples_);  // re-uses the storage's memory where sizes match
   controller_.reset();
 }
 
@@ -216,16 +227,16 @@ bool Simulation::step() noexcept {
   model_.task_error(x_des_, x_true_, e_true_);
   SimLog& log = result_.log;
   log.t(k_) = t;
-  log.q.col(k_) = q;
-  log.qdot.col(k_) = qdot;
-  log.qdot_meas.col(k_) = qdot_meas_;
-  log.x.col(k_) = x_true_;
-  log.x_des.col(k_) = x_des_;
-  log.e.col(k_) = e_true_;
-  log.Q_cmd.col(k_) = output_.Q;
-  log.Q_applied.col(k_) = q_applied_;
-  log.F.col(k_) = output_.F;
-  log.Kt.col(k_) = output_.Kt;
+  put_column(log.q, k_, q);
+  put_column(log.qdot, k_, qdot);
+  put_column(log.qdot_meas, k_, qdot_meas_);
+  put_column(log.x, k_, x_true_);
+  put_column(log.x_des, k_, x_des_);
+  put_column(log.e, k_, e_true_);
+  put_column(log.Q_cmd, k_, output_.Q);
+  put_column(log.Q_applied, k_, q_applied_);
+  put_column(log.F, k_, output_.F);
+  put_column(log.Kt, k_, output_.Kt);
   log.energy(k_) = y_(2 * n_);
   log.status[static_cast<std::size_t>(k_)] = static_cast<std::uint8_t>(status);
   log.samples = k_ + 1;
@@ -255,8 +266,9 @@ SimResult Simulation::run() && {
 
 SimResult simulate(const Model& model, const Trajectory& trajectory, Controller& controller,
                    const SimConfig& config, const Eigen::VectorXd& q0,
-                   const Eigen::VectorXd& qdot0, Plant* plant) {
-  return Simulation(model, trajectory, controller, config, q0, qdot0, plant).run();
+                   const Eigen::VectorXd& qdot0, Plant* plant, SimLog storage) {
+  return Simulation(model, trajectory, controller, config, q0, qdot0, plant, std::move(storage))
+      .run();
 }
 
 }  // namespace tmtj

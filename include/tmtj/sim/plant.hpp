@@ -53,6 +53,7 @@ class ClosedFormRk4Plant final : public Plant {
   bool advance(Eigen::Ref<Eigen::VectorXd> y, const Eigen::Ref<const Eigen::VectorXd>& q_applied,
                double t, double dt, int substeps) noexcept override;
   /// dy/dt = (qdot, H^-1 (Q_a - C), sum |Q_a qdot|) at y with Q_a held (both sized already).
+  /// The run-time-sized form; advance() forms the same terms at fixed size for 2 and 3 joints.
   template <typename Vec>
   void derivative(const Vec& y, Vec& dydt) noexcept {
     const auto q = y.head(n_);

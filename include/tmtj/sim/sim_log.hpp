@@ -28,7 +28,9 @@ struct SimLog {
   Eigen::VectorXd energy;       ///< (K) J, integral of sum |Q_a,i qdot_i| dt up to t_k
   std::vector<std::uint8_t> status;  ///< (K) the law's Status at each sample
 
-  /// Sizes every field for K samples of an n-joint, m-axis run (samples = 0).
+  /// Sizes every field for K samples of an n-joint, m-axis run and zeroes it (samples = 0).
+  /// A field that already holds as many entries keeps its memory (Eigen re-allocates only
+  /// when a size changes; the status vector keeps its capacity).
   void allocate(Eigen::Index n, Eigen::Index m, Eigen::Index K);
 };
 

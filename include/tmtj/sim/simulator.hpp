@@ -89,9 +89,15 @@ class Simulation {
   /// scratch. The model, trajectory and controller (and `plant`, if given) must outlive the
   /// Simulation. `plant`: the true robot (its dof() must be the model's); null: a
   /// `ClosedFormRk4Plant` of `model`, owned by the Simulation.
+  ///
+  /// `storage`: a log whose memory the run takes over (its contents are discarded; the log is
+  /// re-sized and zeroed as a new one would be). Passing the log of a finished run of the same
+  /// size makes a sweep allocate no log memory after its first run: on this machine a fresh
+  /// 2001-sample log costs its run more than the run's own steps take, in page faults and in
+  /// the allocator handing the memory back to the kernel (docs/performance.md).
   Simulation(const Model& model, const Trajectory& trajectory, Controller& controller,
              const SimConfig& config, const Eigen::VectorXd& q0, const Eigen::VectorXd& qdot0,
-             Plant* plant = nullptr);
+             Plant* plant = nullptr, SimLog storage = {});
 
   /// Processes the next sample (measure, control, log, integrate). Returns false once the
   /// run is over (all samples done or diverged). noexcept, allocation-free.
@@ -136,9 +142,17 @@ class Simulation {
   SimResult result_;
 };
 
-/// Convenience: construct a Simulation and run it.
+/// Convenience: construct a Simulation and run it. A sweep that keeps only metrics can hand
+/// each result's log back as the next run's `storage`:
+///
+///     SimLog spare;
+///     for (const SimConfig& c : configs) {
+///       SimResult r = simulate(model, path, law, c, q0, qdot0, nullptr, std::move(spare));
+///       use(compute_metrics(r, model.position_dim(), c.t_after));
+///       spare = std::move(r.log);
+///     }
 SimResult simulate(const Model& model, const Trajectory& trajectory, Controller& controller,
                    const SimConfig& config, const Eigen::VectorXd& q0,
-                   const Eigen::VectorXd& qdot0, Plant* plant = nullptr);
+                   const Eigen::VectorXd& qdot0, Plant* plant = nullptr, SimLog storage = {});
 
 }  // namespace tmtj
