@@ -31,9 +31,9 @@ std::uint64_t splitmix64(std::uint64_t x) noexcept {
   return x ^ (x >> 31);
 }
 
-/// log.col(k) = v for a 2- or 3-entry column: an element loop, where Eigen's run-time-sized
-/// copy first works out an aligned packet range (most of its cost at these lengths; the
-/// Simulation writes ten columns a step).
+/// log.col(k) = v (v has log.rows() entries: n or m, as SimLog::allocate sized it) by an
+/// element loop. Eigen's run-time-sized copy first works out an aligned packet range, which
+/// for the chapter's 2- and 3-entry columns is most of its cost; a step writes ten columns.
 template <typename Vec>
 void put_column(Eigen::MatrixXd& log, Eigen::Index k, const Vec& v) noexcept {
   double* col = log.data() + k * log.rows();

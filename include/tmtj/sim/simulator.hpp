@@ -92,9 +92,10 @@ class Simulation {
   ///
   /// `storage`: a log whose memory the run takes over (its contents are discarded; the log is
   /// re-sized and zeroed as a new one would be). Passing the log of a finished run of the same
-  /// size makes a sweep allocate no log memory after its first run: on this machine a fresh
-  /// 2001-sample log costs its run more than the run's own steps take, in page faults and in
-  /// the allocator handing the memory back to the kernel (docs/performance.md).
+  /// size makes a sweep allocate no log memory after its first run. On the development VM a
+  /// fresh 2001-sample log cost a chapter run about as much as the run's own steps, in page
+  /// faults and in the allocator handing the memory back to the kernel (docs/performance.md,
+  /// `batch/paper28_fresh_logs`).
   Simulation(const Model& model, const Trajectory& trajectory, Controller& controller,
              const SimConfig& config, const Eigen::VectorXd& q0, const Eigen::VectorXd& qdot0,
              Plant* plant = nullptr, SimLog storage = {});
