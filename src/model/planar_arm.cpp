@@ -186,7 +186,7 @@ void PlanarArm::dynamics(const ConstVec& q, const ConstVec& qdot, ModelData& dat
 void PlanarArm::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const ConstVec& tau,
                                  ModelData& /*data*/, Eigen::Ref<Eigen::VectorXd> qddot) const noexcept {
   // H and C as dynamics() forms them. Without gravity only the elbow angle enters (H through
-  // cos q2, C through sin q2), so one sincos replaces two.
+  // cos q2, C through sin q2).
   const Eigen::Vector2d qd(qdot(0), qdot(1));
   Eigen::Matrix2d H;
   Eigen::Vector2d C;
@@ -196,7 +196,8 @@ void PlanarArm::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const 
     C = planar_arm::bias_at(p_, a, qd);
   } else {
     // One load of q2 before both calls lets the compiler fuse them into one sincos (reading
-    // q(1) again after the first call, which it cannot see through, kept them apart).
+    // q(1) again after the first call, which it cannot see through, kept them apart), so
+    // one sincos replaces the two of LinkAngles.
     const double q2 = q(1);
     const double c2 = std::cos(q2);
     const double s2 = std::sin(q2);

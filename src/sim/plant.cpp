@@ -15,30 +15,33 @@ ClosedFormRk4Plant::ClosedFormRk4Plant(const Model& model)
       y_(Eigen::VectorXd::Zero(2 * model.dof() + 1)),
       q_applied_(Eigen::VectorXd::Zero(model.dof())) {}
 
+template <int N, typename Vec, typename JointVec>
+void ClosedFormRk4Plant::derivative(const Vec& y, const JointVec& qa, Vec& dydt) noexcept {
+  const Eigen::Index n = N == Eigen::Dynamic ? n_ : N;  // a constant at fixed size
+  const auto qdot = y.template segment<N>(n, n);
+  model_.forward_dynamics(y.template head<N>(n), qdot, qa, data_, dydt.template segment<N>(n, n));
+  dydt.template head<N>(n) = qdot;
+  dydt(2 * n) = (qa.array() * qdot.array()).abs().sum();  // power into the joints
+}
+
 template <int D>
 bool ClosedFormRk4Plant::advance_sized(Eigen::Ref<Eigen::VectorXd> y, double t, double h,
                                        int substeps) noexcept {
   using Vec = Eigen::Matrix<double, D, 1>;
   if constexpr (D == Eigen::Dynamic) {
-    auto f = [this](double, const Vec& s, Vec& dsdt) noexcept { derivative(s, dsdt); };
+    auto f = [this](double, const Vec& s, Vec& dsdt) noexcept {
+      derivative<Eigen::Dynamic>(s, q_applied_, dsdt);
+    };
     y_ = y;
     for (int j = 0; j < substeps; ++j) rk4_step(f, t + j * h, h, y_, rk4_);
     y = y_;
     return y_.allFinite();
   } else {
-    // derivative() at compile-time sizes: the n = (D - 1) / 2 joint segments, Q_a and qddot
-    // all fixed-size, so a stage runs no loop of run-time length.
+    // The n = (D - 1) / 2 joint segments and Q_a at compile-time sizes, so a stage runs no
+    // loop of run-time length.
     constexpr int N = (D - 1) / 2;
-    using JointVec = Eigen::Matrix<double, N, 1>;
-    const JointVec qa = q_applied_;
-    auto f = [this, &qa](double, const Vec& s, Vec& dsdt) noexcept {
-      const auto qdot = s.template segment<N>(N);
-      JointVec qddot;
-      model_.forward_dynamics(s.template head<N>(), qdot, qa, data_, qddot);
-      dsdt.template head<N>() = qdot;
-      dsdt.template segment<N>(N) = qddot;
-      dsdt(2 * N) = (qa.array() * qdot.array()).abs().sum();  // power into the joints
-    };
+    const Eigen::Matrix<double, N, 1> qa = q_applied_;
+    auto f = [this, &qa](double, const Vec& s, Vec& dsdt) noexcept { derivative<N>(s, qa, dsdt); };
     Vec state = y;
     BasicRk4Workspace<Vec> ws;
     for (int j = 0; j < substeps; ++j) rk4_step(f, t + j * h, h, state, ws);

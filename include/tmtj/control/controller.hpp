@@ -160,13 +160,13 @@ class Controller {
   static FixedHeld<K> to_fixed(const AnyLaw& law) {
     FixedHeld<K> held{std::visit(
         [](const auto& l) -> decltype(FixedHeld<K>::law) {
-          using L = std::decay_t<decltype(l)>;
+          using Source = std::decay_t<decltype(l)>;
           const auto& p = l.params();
-          if constexpr (std::is_same_v<L, TjLaw<>>) {
+          if constexpr (std::is_same_v<Source, TjLaw<>>) {
             return TjLaw<K, K>({p.kp, p.kd});
-          } else if constexpr (std::is_same_v<L, MtjLaw<>>) {
+          } else if constexpr (std::is_same_v<Source, MtjLaw<>>) {
             return MtjLaw<K, K>({p.kp, p.kd, p.e_max, p.edot_max});
-          } else if constexpr (std::is_same_v<L, TmtjLaw<>>) {
+          } else if constexpr (std::is_same_v<Source, TmtjLaw<>>) {
             return TmtjLaw<K, K>({p.kp, p.kd, p.r, p.s, p.filter, p.cutoff_hz, p.dt});
           } else {
             using Form = typename MbLaw<K, K>::Form;  // the same enumerators, another type

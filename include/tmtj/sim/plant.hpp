@@ -52,18 +52,12 @@ class ClosedFormRk4Plant final : public Plant {
   Eigen::Index dof() const noexcept override { return n_; }
   bool advance(Eigen::Ref<Eigen::VectorXd> y, const Eigen::Ref<const Eigen::VectorXd>& q_applied,
                double t, double dt, int substeps) noexcept override;
-  /// dy/dt = (qdot, H^-1 (Q_a - C), sum |Q_a qdot|) at y with Q_a held (both sized already).
-  /// The run-time-sized form; advance() forms the same terms at fixed size for 2 and 3 joints.
-  template <typename Vec>
-  void derivative(const Vec& y, Vec& dydt) noexcept {
-    const auto q = y.head(n_);
-    const auto qdot = y.segment(n_, n_);
-    model_.forward_dynamics(q, qdot, q_applied_, data_, dydt.segment(n_, n_));
-    dydt.head(n_) = qdot;
-    dydt(2 * n_) = (q_applied_.array() * qdot.array()).abs().sum();  // power into the joints
-  }
-
  private:
+  /// dy/dt = (qdot, H^-1 (Q_a - C), sum |Q_a qdot|) at y ((2n + 1) x 1) with qa = Q_a
+  /// ((n x 1)) held. N: n at compile time (2, 3), or Eigen::Dynamic.
+  template <int N, typename Vec, typename JointVec>
+  void derivative(const Vec& y, const JointVec& qa, Vec& dydt) noexcept;
+
   /// advance() with a state of compile-time size D = 2n + 1 (or Dynamic).
   template <int D>
   bool advance_sized(Eigen::Ref<Eigen::VectorXd> y, double t, double h, int substeps) noexcept;

@@ -30,7 +30,7 @@ struct SimLog {
 
   /// Sizes every field for K samples of an n-joint, m-axis run and zeroes it (samples = 0).
   /// A field that already holds as many entries keeps its memory (Eigen re-allocates only
-  /// when a size changes; the status vector keeps its capacity).
+  /// when the number of entries changes; the status vector keeps its capacity).
   void allocate(Eigen::Index n, Eigen::Index m, Eigen::Index K);
 };
 
