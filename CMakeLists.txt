@@ -49,6 +49,24 @@ target_include_directories(tmtj PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(tmtj PUBLIC Eigen3::Eigen PRIVATE tmtj_warnings)
 target_compile_features(tmtj PUBLIC cxx_std_20)
+
+# glibc's vector math library (libmvec) for the switching gains' exp (array_exp.hpp): used
+# when this toolchain links it and declares the x86-64 vector ABI; Eigen's exp otherwise.
+option(TMTJ_USE_LIBMVEC "Use glibc's libmvec exp for MTJ/TMTJ where available" ON)
+if(TMTJ_USE_LIBMVEC)
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_LIBRARIES mvec)
+  check_cxx_source_compiles([=[
+    #include <immintrin.h>
+    extern "C" __m128d _ZGVbN2v_exp(__m128d);
+    int main() { return _mm_cvtsd_f64(_ZGVbN2v_exp(_mm_set_sd(0.0))) == 1.0 ? 0 : 1; }
+  ]=] TMTJ_LIBMVEC_LINKS)
+  unset(CMAKE_REQUIRED_LIBRARIES)
+  if(TMTJ_LIBMVEC_LINKS)
+    target_link_libraries(tmtj PUBLIC mvec)
+    target_compile_definitions(tmtj PUBLIC TMTJ_HAVE_LIBMVEC=1)
+  endif()
+endif()
 set_target_properties(tmtj PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # ---------------------------------------------------------------------------------------------

@@ -6,6 +6,7 @@ find_package(Threads REQUIRED)
 add_executable(tmtj_bench
   bench_main.cpp
   bench_control.cpp
+  bench_exp.cpp
   bench_model.cpp
   bench_sim.cpp
 )

@@ -77,7 +77,7 @@ fi
 common=(--benchmark_repetitions="$reps" --benchmark_report_aggregates_only=true
         --benchmark_min_time="$min_time" --benchmark_out_format=json
         --benchmark_context=tmtj_run_mode="$mode")
-single_filter="${filter:-^(clock|law|law_x2|tail|fullstep|closedloop|closedloop_ref|mujoco|closedform|plant)/}"
+single_filter="${filter:-^(clock|law|law_x2|exp|tail|fullstep|closedloop|closedloop_ref|mujoco|closedform|plant)/}"
 
 echo "== one-thread benchmarks ($reps repetitions) =="
 "${prefix_single[@]}" "$bin" "${common[@]}" --benchmark_filter="$single_filter" \

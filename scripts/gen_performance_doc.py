@@ -317,6 +317,25 @@ def main(argv):
                     w(f"| {label} | {n} | {fmt_ns(R.med(one))} | {fmt_ns(R.med(x2) / 2)} |")
         w("")
 
+    # the switching gains' exp
+    if any(R.has(f"exp/chain/eigen/{m}") for m in (2, 7)):
+        w("### The switching gains' exp: Eigen's against the laws' own")
+        w("")
+        w("`exp/<chain|pool>/<eigen|array_exp>/<M>`: exp of M lanes, ns per call. `eigen` is")
+        w("Eigen's vectorised exp (a Pade form ending in a division); `array_exp` is what MTJ and")
+        w("TMTJ call (include/tmtj/control/array_exp.hpp: glibc's libmvec where the build found")
+        w("it). `chain` feeds each result into the next argument (latency: what TMTJ's chain")
+        w("through F_prev pays); `pool` takes independent arguments (throughput: what MTJ pays).")
+        w("")
+        w("| M | chain, Eigen | chain, array_exp | pool, Eigen | pool, array_exp | libmvec |")
+        w("| --- | --- | --- | --- | --- | --- |")
+        for m in (2, 7):
+            names = [f"exp/{k}/{v}/{m}" for k in ("chain", "pool") for v in ("eigen", "array_exp")]
+            if all(R.has(n) for n in names):
+                used = "yes" if R.med(f"exp/pool/array_exp/{m}", "libmvec") > 0.5 else "no"
+                w(f"| {m} | " + " | ".join(fmt_ns(R.med(n)) for n in names) + f" | {used} |")
+        w("")
+
     # ------------------------------------------------------------------------------------
     w("## Full step on the chapter's robots")
     w("")

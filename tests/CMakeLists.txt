@@ -9,7 +9,9 @@ function(tmtj_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-tmtj_add_test(test_control test_butterworth.cpp test_laws.cpp test_lu_solver.cpp test_tuning.cpp)
+tmtj_add_test(test_control test_array_exp.cpp test_butterworth.cpp test_laws.cpp test_lu_solver.cpp
+               test_tuning.cpp)
+target_compile_definitions(test_control PRIVATE TMTJ_EXPECT_LIBMVEC=$<BOOL:${TMTJ_USE_LIBMVEC}>)
 tmtj_add_test(test_model test_model.cpp)
 tmtj_add_test(test_sim test_trajectory.cpp test_simulator.cpp test_plant.cpp)
 tmtj_add_test(test_analysis test_metrics.cpp)

@@ -903,6 +903,44 @@ void random_steps_keep_invariants(const Law& proto, std::uint64_t seed) {
   EXPECT_GT(interior, 100) << "interior " << interior;
 }
 
+TEST(TmtjLaw, RegroupedPowerMatchesTheDirectFormAcrossTheRangeOfFPrev) {
+  // At two axes s = 1.5 is computed as (c^1.5 / F_prev^2) sqrt|F_prev| while 2^-511 <=
+  // |F_prev| <= 2^511, and directly as |u / (r F_prev)|^1.5 outside (tmtj.hpp's
+  // ratio_to_s). Unfiltered, with J = I and Kd = 0, the first step stores F_prev = Kp e1; the
+  // second step's Kt is compared with exp(-|u2 / (r F_prev)|^1.5) by std::pow, for F_prev
+  // inside, at and beyond both edges, of either sign, and with a zero u2.
+  static_assert(TmtjLaw<2, 2>::kRegroupMaxAxes >= 2);
+  const double edge_lo = 0x1p-511, edge_hi = 0x1p511;
+  const std::vector<double> f_prevs = {1.0, -3.0, 1e-150, -1e-150, edge_lo, -edge_lo,
+                                       edge_lo * 0.5, 1e-200, 1e150, -1e150, edge_hi,
+                                       -edge_hi, edge_hi * 2.0, 1e300};
+  for (double f : f_prevs) {
+    for (double ratio : {0.0, 0.2, 1.0, 3.0}) {
+      TmtjLaw<2, 2>::Params p;
+      p.kp = Eigen::Matrix2d::Identity();
+      p.kd = Eigen::Matrix2d::Identity();  // edot = 0 throughout
+      p.filter = false;
+      TmtjLaw<2, 2> law(p);
+      TmtjLaw<2, 2>::Output out;
+      TmtjLaw<2, 2>::Input in;
+      in.J = Eigen::Matrix2d::Identity();
+      in.edot.setZero();
+      in.e = Vector2d(f, 1.0);  // F_prev = (f, 1): axis 1 keeps the other lane ordinary
+      ASSERT_EQ(law.update(in, out), Status::Ok);
+      ASSERT_EQ(law.stored_command()(0), f);
+      in.e = Vector2d(ratio * 1.5 * f, 0.5);
+      ASSERT_EQ(law.update(in, out), Status::Ok) << "F_prev " << f << ", ratio " << ratio;
+      for (int i = 0; i < 2; ++i) {
+        const double fp = i == 0 ? f : 1.0;
+        const double want = std::exp(-std::pow(std::abs(in.e(i) / (1.5 * fp)), 1.5));
+        EXPECT_TRUE(std::isfinite(out.Kt(i)));
+        EXPECT_NEAR(out.Kt(i), want, 1e-14 * want + 1e-300)
+            << "F_prev " << f << ", ratio " << ratio << ", axis " << i;
+      }
+    }
+  }
+}
+
 TEST(TmtjLaw, GainStaysInUnitIntervalOverRandomSteps) {
   TmtjLaw<>::Params p = chapter_params<TmtjLaw<>>(3);
   random_steps_keep_invariants(TmtjLaw<>(p, 3), 11);

@@ -544,6 +544,14 @@ inline OpCounts expected_law_ops(CountedLaw law, int n, GainPath gains, Sizing s
       c.neg += N;
       c.exp += N;
       c.add += 5 * N;
+      // Up to TmtjLaw's kRegroupMaxAxes axes a^1.5 = (c^1.5 / F_prev^2) sqrt|F_prev|,
+      // c = |u| (1/r): per axis 1 abs, 1 mul (c); 1 sqrt, 1 mul (c^1.5); 1 mul (F_prev^2),
+      // 1 div; 1 abs, 1 sqrt, 1 mul: 2 mul, 1 sqrt, 1 abs more than the direct form.
+      if (n <= TmtjLaw<>::kRegroupMaxAxes) {
+        c.mul += 2 * N;
+        c.sqrt += N;
+        c.abs += N;
+      }
       break;
     case CountedLaw::mb_task_space:
       detail::lu(c, N);
@@ -648,8 +656,10 @@ std::string op_count_report() {
         "| TJ | full | 3N^2 | 3N^2 - 2N | 0 | 0 | 0 |\n"
         "| MTJ | diagonal (chapter) | N^2 + 5N | N^2 + 2N | 0 | N exp | 2N abs, N neg |\n"
         "| MTJ | full | 3N^2 + 3N | 3N^2 | 0 | N exp | 2N abs, N neg |\n"
-        "| TMTJ | diagonal (chapter) | N^2 + 10N | N^2 + 5N | N | N exp, N sqrt | N abs, N neg |\n"
-        "| TMTJ | full | 3N^2 + 8N | 3N^2 + 3N | N | N exp, N sqrt | N abs, N neg |\n"
+        "| TMTJ, N >= 3 | diagonal (chapter) | N^2 + 10N | N^2 + 5N | N | N exp, N sqrt | N abs, N neg |\n"
+        "| TMTJ, N >= 3 | full | 3N^2 + 8N | 3N^2 + 3N | N | N exp, N sqrt | N abs, N neg |\n"
+        "| TMTJ, N <= 2 | diagonal (chapter) | N^2 + 12N | N^2 + 5N | N | N exp, 2N sqrt | 2N abs, N neg |\n"
+        "| TMTJ, N <= 2 | full | 3N^2 + 10N | 3N^2 + 3N | N | N exp, 2N sqrt | 2N abs, N neg |\n"
         "| MB task space (2 <= N <= 4) | diagonal | 2N^3 + s2 + 6N^2 + N | 2N^3 + s2 + 7N^2 - N | s1 + 3N | 0 | N(N+1)/2 + N^2 abs |\n"
         "| MB task space (2 <= N <= 4) | full | 2N^3 + s2 + 8N^2 - N | 2N^3 + s2 + 9N^2 - 3N | s1 + 3N | 0 | N(N+1)/2 + N^2 abs |\n"
         "| MB joint space | diagonal | s2 + 3N^2 | s2 + 4N^2 | s1 + 2N | 0 | N(N+1)/2 + N^2 abs |\n"
@@ -727,7 +737,10 @@ std::string op_count_report() {
         "- TMTJ has no formula in the chapter (\"extremely low computational needs\"). Per axis\n"
         "  it adds to MTJ's structure the ratio u_i (1/r) / F_prev,i (1 mul, 1 div), the power\n"
         "  s = 1.5 as a sqrt(a) (1 sqrt + 1 mul, no pow) and the Butterworth filter of eq 11.23\n"
-        "  (5 mul, 4 add): about 5N operations more than MTJ, still O(N^2) overall.\n"
+        "  (5 mul, 4 add): about 5N operations more than MTJ, still O(N^2) overall. At N <= 2\n"
+        "  the power is regrouped as (c^1.5 / F_prev^2) sqrt|F_prev|, c = |u| / r, so that the\n"
+        "  step's chain through F_prev loses a square root (tmtj.hpp): 2 mul, 1 sqrt and 1 abs\n"
+        "  more per axis, bought for latency (docs/performance.md).\n"
         "- MB: the chapter assumes J^-1 and Jdot available symbolically (not counted) and forms\n"
         "  Hhat = J^-T H J^-1 by matrix products, 2N^3 of its 2N^3 + 7N^2. We never invert:\n"
         "  J is LU-factorised every step (s2 ~ N^3/3 multiply-adds, N(N-1)/2 div) and each\n"

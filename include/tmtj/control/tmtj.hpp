@@ -41,6 +41,8 @@ class TmtjLaw {
   using Input = TaskInput<N, M, Scalar>;
   using Output = LawOutput<N, M, Scalar>;
   static constexpr std::string_view kName = "tmtj";
+  /// Up to this many task axes s = 1.5 takes the regrouped form of a^s (see ratio_to_s).
+  static constexpr Eigen::Index kRegroupMaxAxes = 2;
 
   struct Params {
     typename Shapes::TaskMatrix kp;  ///< (M x M) position gain, symmetric positive definite
@@ -72,6 +74,7 @@ class TmtjLaw {
              : params.s == 1.5 ? Power::three_halves
              : params.s == 2.0 ? Power::two
                                : Power::general;
+    regroup_ = m <= kRegroupMaxAxes;
     f_prev_.setZero(m);
     work_.setZero(m);
     filtered_.setZero(m);
@@ -83,12 +86,11 @@ class TmtjLaw {
     if (s != Status::Ok) return detail::safe_output(out, s);
     gains_.apply(in.e, in.edot, out.F);  // u, kept in F until the memory term is added
     // a_i = |u_i / (r F_prev_i)|, then k_i = exp(-a_i^s); k_i = 0 where F_prev_i = 0.
+    ratio_to_s(out.F);
+    detail::array_exp(-work_.array(), work_);
     // Eigen 3.4 does not vectorise select() (nor an exp inside one), so the select runs only
     // in the rare step with a zero in F_prev (the first, and after reset()); it discards the
     // inf or NaN the division gave there.
-    work_.array() = (out.F.array() * inv_r_ / f_prev_.array()).abs();
-    raise_to_s(work_);
-    detail::array_exp(-work_.array(), work_);
     if ((f_prev_.array() == Scalar(0)).any()) work_.array() = (f_prev_.array() == Scalar(0)).select(Scalar(0), work_.array());
     if (params_.filter) {
       filter_.output(work_, filtered_);  // the filter advances once the step is accepted
@@ -120,14 +122,42 @@ class TmtjLaw {
   const Params& params() const noexcept { return params_; }
 
  private:
-  // a^s with an exact cheaper form for the common exponents (no pow for s = 1.5).
   enum class Power { one, three_halves, two, general };
-  void raise_to_s(typename Shapes::TaskVector& a) const noexcept {
+
+  // work = a^s, a = |u / (r F_prev)|, with an exact cheaper form for the common exponents
+  // (no pow for s = 1.5).
+  //
+  // s = 1.5 is regrouped so that the step's chain through F_prev (each step's k needs the
+  // last step's F: bench/ law_x2 shows the step bound by it) holds a division and a multiply
+  // instead of a division, a square root and a multiply: with c = |u| / r (not on the chain),
+  //     a^1.5 = c^1.5 / |F_prev|^1.5 = (c^1.5 / F_prev^2) sqrt|F_prev|,
+  // where sqrt|F_prev| runs beside the division. It is the same number within a few ulps as
+  // long as F_prev^2 is a normal double (|F_prev| in [2^-511, 2^511], about 1.5e-154 to
+  // 6.7e153); a step with any F_prev outside (a zero among them: the first step, after
+  // reset()) takes the direct form. Either form overflows only to an a^s whose exp is 0, and underflows only to one
+  // whose exp is 1. The regrouping costs one more square root and two more multiplies per
+  // axis (docs/op-counts.md), which pays only while the chain, not the amount of work, bounds
+  // the step: bench/ law/tmtj/fixed/2 and /3 against law_x2 (measured: faster at 2 axes,
+  // slower at 3 and 7), hence kRegroupMaxAxes. A run-time size takes the same form as the
+  // fixed size of the same M, so both give the same bits.
+  template <typename U>
+  void ratio_to_s(const Eigen::MatrixBase<U>& u) noexcept {
+    if (power_ == Power::three_halves && regroup_) {
+      // 2^-511 <= |F_prev| <= 2^511 (comparisons only): F_prev^2 in [2^-1022, 2^1022].
+      const Scalar lo(0x1p-511), hi(0x1p511), neg_lo(-0x1p-511), neg_hi(-0x1p511);
+      const auto f = f_prev_.array();
+      if ((((f >= lo) && (f <= hi)) || ((f <= neg_lo) && (f >= neg_hi))).all()) {
+        work_.array() = u.array().abs() * inv_r_;  // c
+        work_.array() = (work_.array() * work_.array().sqrt() / f.square()) * f.abs().sqrt();
+        return;
+      }
+    }
+    work_.array() = (u.array() * inv_r_ / f_prev_.array()).abs();
     switch (power_) {
       case Power::one: break;
-      case Power::three_halves: a.array() *= a.array().sqrt(); break;
-      case Power::two: a.array() = a.array().square(); break;
-      case Power::general: a.array() = a.array().pow(Scalar(params_.s)); break;
+      case Power::three_halves: work_.array() *= work_.array().sqrt(); break;
+      case Power::two: work_.array() = work_.array().square(); break;
+      case Power::general: work_.array() = work_.array().pow(Scalar(params_.s)); break;
     }
   }
 
@@ -137,6 +167,7 @@ class TmtjLaw {
   ButterworthLowpass2<M, Scalar> filter_;
   Scalar inv_r_{};
   Power power_ = Power::general;
+  bool regroup_ = false;  // s = 1.5 regrouped (ratio_to_s), for up to kRegroupMaxAxes axes
   typename Shapes::TaskVector f_prev_;    // F_{t-dt}
   typename Shapes::TaskVector work_;      // scratch: |ratio|^s
   typename Shapes::TaskVector filtered_;  // scratch: unclipped filter output
