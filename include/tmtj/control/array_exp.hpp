@@ -8,15 +8,15 @@
 /// (`_ZGVdN4v_exp`, the last one filled up with zeros) when the build targets AVX2, else
 /// groups of 2 (`_ZGVbN2v_exp`, any x86-64; a last single lane as the low half of a call).
 /// The same calls for a fixed and a run-time size, so both give the same bits for the same M.
-/// glibc documents these as at most 4 ulp from exp (1 ulp in its own test tables, as
-/// Eigen's); they are used because
+/// glibc documents its vector functions as within 4 ulp (tests/test_array_exp.cpp checks
+/// 4 ulp of std::exp at every lane count from 1 to 9); they are used because
 ///  - the result never goes through memory before the call: Eigen's exp of a 7-vector, or
 ///    of a copy padded to 8, reads back lanes just stored one or two at a time, which the
 ///    core cannot forward from its store buffer (the largest single stall of a 7-joint MTJ
 ///    step, perf annotate);
 ///  - libmvec's exp is table-driven without a division: its latency, the part of a TMTJ step
-///    that no second controller can hide (bench/ law_x2), is well below Eigen's Pade form,
-///    and without FMA (a Release build for generic x86-64) about half (bench/ math/exp).
+///    that no second controller can hide (bench/ law_x2), is well below that of Eigen's Pade
+///    form (bench/ exp/chain/..., side by side with Eigen's).
 /// Elsewhere, for non-floating-point scalars (the operation counter, whose M counted exp
 /// calls must stay M) and for expressions without packet access, Eigen's exp is called
 /// directly. noexcept, allocation-free.

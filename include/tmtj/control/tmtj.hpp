@@ -134,12 +134,12 @@ class TmtjLaw {
   // where sqrt|F_prev| runs beside the division. It is the same number within a few ulps as
   // long as F_prev^2 is a normal double (|F_prev| in [2^-511, 2^511], about 1.5e-154 to
   // 6.7e153); a step with any F_prev outside (a zero among them: the first step, after
-  // reset()) takes the direct form. Either form overflows only to an a^s whose exp is 0, and underflows only to one
-  // whose exp is 1. The regrouping costs one more square root and two more multiplies per
-  // axis (docs/op-counts.md), which pays only while the chain, not the amount of work, bounds
-  // the step: bench/ law/tmtj/fixed/2 and /3 against law_x2 (measured: faster at 2 axes,
-  // slower at 3 and 7), hence kRegroupMaxAxes. A run-time size takes the same form as the
-  // fixed size of the same M, so both give the same bits.
+  // reset()) takes the direct form. Either form overflows only to an a^s whose exp is 0,
+  // and underflows only to one whose exp is 1. The regrouping costs one more square root
+  // and two more multiplies per axis (docs/op-counts.md), which pays only while the chain,
+  // not the amount of work, bounds the step: faster at 2 axes, slower at 3 and 7 in quick
+  // runs of bench/ law/tmtj/fixed/<N>, hence kRegroupMaxAxes. A run-time size takes the
+  // same form as the fixed size of the same M, so both give the same bits.
   template <typename U>
   void ratio_to_s(const Eigen::MatrixBase<U>& u) noexcept {
     if (power_ == Power::three_halves && regroup_) {
