@@ -71,10 +71,10 @@ class TmtjLaw {
                           "a number whose reciprocal is finite (>= 1e-300)");
     inv_r_ = Scalar(1.0 / params.r);
     power_ = params.s == 1.0   ? Power::one
-             : params.s == 1.5 ? Power::three_halves
+             : params.s == 1.5 ? (m <= kRegroupMaxAxes ? Power::three_halves_regrouped
+                                                       : Power::three_halves)
              : params.s == 2.0 ? Power::two
                                : Power::general;
-    regroup_ = m <= kRegroupMaxAxes;
     f_prev_.setZero(m);
     work_.setZero(m);
     filtered_.setZero(m);
@@ -122,7 +122,7 @@ class TmtjLaw {
   const Params& params() const noexcept { return params_; }
 
  private:
-  enum class Power { one, three_halves, two, general };
+  enum class Power { one, three_halves, three_halves_regrouped, two, general };
 
   // work = a^s, a = |u / (r F_prev)|, with an exact cheaper form for the common exponents
   // (no pow for s = 1.5).
@@ -142,7 +142,7 @@ class TmtjLaw {
   // same form as the fixed size of the same M, so both give the same bits.
   template <typename U>
   void ratio_to_s(const Eigen::MatrixBase<U>& u) noexcept {
-    if (power_ == Power::three_halves && regroup_) {
+    if (power_ == Power::three_halves_regrouped) {
       // 2^-511 <= |F_prev| <= 2^511 (comparisons only): F_prev^2 in [2^-1022, 2^1022].
       const Scalar lo(0x1p-511), hi(0x1p511), neg_lo(-0x1p-511), neg_hi(-0x1p511);
       const auto f = f_prev_.array();
@@ -155,7 +155,8 @@ class TmtjLaw {
     work_.array() = (u.array() * inv_r_ / f_prev_.array()).abs();
     switch (power_) {
       case Power::one: break;
-      case Power::three_halves: work_.array() *= work_.array().sqrt(); break;
+      case Power::three_halves:
+      case Power::three_halves_regrouped: work_.array() *= work_.array().sqrt(); break;
       case Power::two: work_.array() = work_.array().square(); break;
       case Power::general: work_.array() = work_.array().pow(Scalar(params_.s)); break;
     }
@@ -167,7 +168,6 @@ class TmtjLaw {
   ButterworthLowpass2<M, Scalar> filter_;
   Scalar inv_r_{};
   Power power_ = Power::general;
-  bool regroup_ = false;  // s = 1.5 regrouped (ratio_to_s), for up to kRegroupMaxAxes axes
   typename Shapes::TaskVector f_prev_;    // F_{t-dt}
   typename Shapes::TaskVector work_;      // scratch: |ratio|^s
   typename Shapes::TaskVector filtered_;  // scratch: unclipped filter output
