@@ -4,7 +4,9 @@
 /// Jdot qdot), from a pool of 64 states near the chapter's paths:
 ///   fullstep/<fixed_base|mobile_base>/<law>            fixed-size types, the closed-form
 ///                                                      functions of namespace planar_arm /
-///                                                      mobile_arm
+///                                                      mobile_arm (kinematics(); MB
+///                                                      all_terms(): one set of sines and
+///                                                      cosines per step)
 ///   fullstep/<fixed_base|mobile_base>/<law>/interface  what the simulator does: the Model
 ///                                                      interface (virtual, ModelData) and
 ///                                                      the run-time-sized Controller
@@ -55,19 +57,22 @@ void bench_full_step(benchmark::State& state, Law law, const Robot& robot, doubl
   const auto states = make_states<N>(robot.q0(), [&](const auto& q) { return robot.position(q); });
   auto in = law.make_input();
   auto out = law.make_output();
+  typename Robot::Terms terms{};
   std::size_t k = 0;
   int bad = 0;
   for (auto _ : state) {
     const RobotState<N>& s = states[k];
-    const Eigen::Matrix<double, N, 1> x = robot.position(s.q);
-    in.J = robot.jacobian(s.q);
-    in.e = s.x_des - x;
+    // One set of sines and cosines per step, as the Model's kinematics() / all_terms().
+    if constexpr (kMb) robot.all_terms(s.q, s.qdot, terms);
+    else robot.kinematics(s.q, terms);
+    in.J = terms.J;
+    in.e = s.x_des - terms.x;
     in.edot = s.xdot_des;
     in.edot.noalias() -= in.J * s.qdot;
     if constexpr (kMb) {
-      in.H = robot.inertia(s.q);
-      in.C = robot.bias(s.q, s.qdot);
-      in.jdot_qdot = robot.jdot_qdot(s.q, s.qdot);
+      in.H = terms.H;
+      in.C = terms.C;
+      in.jdot_qdot = terms.jdot_qdot;
       in.xddot_des = s.xddot_des;
     }
     bad += law.update(in, out) != Status::Ok;
@@ -78,8 +83,8 @@ void bench_full_step(benchmark::State& state, Law law, const Robot& robot, doubl
   if (bad != 0) state.SkipWithError("a step did not return Status::Ok");
 }
 
-/// The simulator's path: Model::kinematics (virtual, ModelData), the Controller (std::variant
-/// of run-time-sized laws), MB's Model::jdot_qdot and Model::dynamics.
+/// The simulator's path: Model::kinematics (virtual, ModelData), or for MB Model::all_terms,
+/// and the Controller (std::variant of run-time-sized laws).
 template <int N, typename Robot>
 void bench_interface_step(benchmark::State& state, Controller ctrl, const Model& model,
                           const Robot& robot) {
@@ -98,14 +103,13 @@ void bench_interface_step(benchmark::State& state, Controller ctrl, const Model&
   std::size_t k = 0;
   int bad = 0;
   for (auto _ : state) {
-    model.kinematics(q[k], data);
+    if (ctrl.needs_dynamics()) model.all_terms(q[k], qdot[k], data);  // as the Simulation
+    else model.kinematics(q[k], data);
     in.e = xd[k] - data.x;
     in.edot = xdd[k];
     in.edot.noalias() -= data.J * qdot[k];
     in.J = data.J;
     if (ctrl.needs_dynamics()) {
-      model.jdot_qdot(q[k], qdot[k], data);
-      model.dynamics(q[k], qdot[k], data);
       in.xddot_des = xddd[k];
       in.H = data.H;
       in.C = data.C;
@@ -123,6 +127,9 @@ struct FixedBase {
   Eigen::Vector2d q0() const { return {0.03, std::numbers::pi / 2}; }
   Eigen::Vector2d position(const Eigen::Vector2d& q) const { return planar_arm::position(p, q); }
   Eigen::Matrix2d jacobian(const Eigen::Vector2d& q) const { return planar_arm::jacobian(p, q); }
+  using Terms = planar_arm::Terms;
+  void kinematics(const Eigen::Vector2d& q, Terms& t) const { planar_arm::kinematics(p, q, t); }
+  void all_terms(const Eigen::Vector2d& q, const Eigen::Vector2d& qd, Terms& t) const { planar_arm::all_terms(p, q, qd, t); }
   Eigen::Matrix2d inertia(const Eigen::Vector2d& q) const { return planar_arm::inertia(p, q); }
   Eigen::Vector2d bias(const Eigen::Vector2d& q, const Eigen::Vector2d& qd) const { return planar_arm::bias(p, q, qd); }
   Eigen::Vector2d jdot_qdot(const Eigen::Vector2d& q, const Eigen::Vector2d& qd) const { return planar_arm::jdot_qdot(p, q, qd); }
@@ -133,6 +140,9 @@ struct MobileBase {
   Eigen::Vector3d q0() const { return {1.0, -0.403599, std::numbers::pi}; }
   Eigen::Vector3d position(const Eigen::Vector3d& q) const { return mobile_arm::position(p, q); }
   Eigen::Matrix3d jacobian(const Eigen::Vector3d& q) const { return mobile_arm::jacobian(p, q); }
+  using Terms = mobile_arm::Terms;
+  void kinematics(const Eigen::Vector3d& q, Terms& t) const { mobile_arm::kinematics(p, q, t); }
+  void all_terms(const Eigen::Vector3d& q, const Eigen::Vector3d& qd, Terms& t) const { mobile_arm::all_terms(p, q, qd, t); }
   Eigen::Matrix3d inertia(const Eigen::Vector3d& q) const { return mobile_arm::inertia(p, q); }
   Eigen::Vector3d bias(const Eigen::Vector3d& q, const Eigen::Vector3d& qd) const { return mobile_arm::bias(p, q, qd); }
   Eigen::Vector3d jdot_qdot(const Eigen::Vector3d& q, const Eigen::Vector3d& qd) const { return mobile_arm::jdot_qdot(p, q, qd); }

@@ -308,6 +308,31 @@ TEST_P(ModelProperties, JdotQdotMatchesFiniteDifferences) {
   }
 }
 
+// all_terms() (overridden by PlanarArm and MobileArm to share one set of sines and cosines)
+// writes what kinematics(), jdot_qdot() and dynamics() write, bit for bit: MB's closed loop
+// calls it in their place.
+TEST_P(ModelProperties, AllTermsHasTheBitsOfTheSeparateCalls) {
+  ModelData all = model().make_data();
+  ModelData each = model().make_data();
+  for (int trial = 0; trial < 200; ++trial) {
+    const State s = random_state(model(), rng_);
+    all.x.setConstant(kNaN);
+    all.J.setConstant(kNaN);
+    all.jdot_qdot.setConstant(kNaN);
+    all.H.setConstant(kNaN);
+    all.C.setConstant(kNaN);
+    model().all_terms(s.q, s.qdot, all);
+    model().kinematics(s.q, each);
+    model().jdot_qdot(s.q, s.qdot, each);
+    model().dynamics(s.q, s.qdot, each);
+    EXPECT_EQ(all.x, each.x) << "q = " << s.q.transpose();
+    EXPECT_EQ(all.J, each.J) << "q = " << s.q.transpose();
+    EXPECT_EQ(all.jdot_qdot, each.jdot_qdot) << "q = " << s.q.transpose();
+    EXPECT_EQ(all.H, each.H) << "q = " << s.q.transpose();
+    EXPECT_EQ(all.C, each.C) << "q = " << s.q.transpose();
+  }
+}
+
 // The closed-form forward dynamics (PlanarArm, MobileArm override Model::forward_dynamics)
 // against the equation of motion itself: H qddot + C = tau, with H and C from dynamics().
 TEST_P(ModelProperties, ForwardDynamicsSolvesTheEquationOfMotion) {

@@ -92,16 +92,25 @@ Eigen::Matrix3d jacobian(const MobileArmParams& p, const Eigen::Vector3d& q) noe
   return tip_jacobian(p, LinkAngles(q));
 }
 
-Eigen::Vector3d jdot_qdot(const MobileArmParams& p, const Eigen::Vector3d& q,
-                          const Eigen::Vector3d& qdot) noexcept {
+namespace {
+
+/// (3 x 1) Jdot qdot from the link angles' sines and cosines.
+Eigen::Vector3d jdot_qdot_at(const MobileArmParams& p, const LinkAngles& a,
+                             const Eigen::Vector3d& qdot) noexcept {
   // The base column and the theta row are constant; the arm's links give the centripetal
   // terms -l w^2 (c, s) at their absolute rates w = q2d and q2d + q3d.
-  const LinkAngles a(q);
   const double w2 = qdot(1);
   const double w23 = qdot(1) + qdot(2);
   const double k1 = p.arm.l1 * w2 * w2;
   const double k2 = p.arm.l2 * w23 * w23;
   return Eigen::Vector3d(-k1 * a.c2 - k2 * a.c23, -k1 * a.s2 - k2 * a.s23, 0.0);
+}
+
+}  // namespace
+
+Eigen::Vector3d jdot_qdot(const MobileArmParams& p, const Eigen::Vector3d& q,
+                          const Eigen::Vector3d& qdot) noexcept {
+  return jdot_qdot_at(p, LinkAngles(q), qdot);
 }
 
 namespace {
@@ -158,6 +167,22 @@ Eigen::Vector3d bias(const MobileArmParams& p, const Eigen::Vector3d& q,
   return bias_at(p, LinkAngles(q), qdot);
 }
 
+void kinematics(const MobileArmParams& p, const Eigen::Vector3d& q, Terms& t) noexcept {
+  const LinkAngles a(q);
+  t.x = tip(p, q, a);
+  t.J = tip_jacobian(p, a);
+}
+
+void all_terms(const MobileArmParams& p, const Eigen::Vector3d& q, const Eigen::Vector3d& qdot,
+               Terms& t) noexcept {
+  const LinkAngles a(q);
+  t.x = tip(p, q, a);
+  t.J = tip_jacobian(p, a);
+  t.jdot_qdot = jdot_qdot_at(p, a, qdot);
+  t.H = inertia_at(p, a);
+  t.C = bias_at(p, a, qdot);
+}
+
 double potential_energy(const MobileArmParams& p, const Eigen::Vector3d& q) noexcept {
   // V = -g . (M (q1, 0) + mA (c2, s2) + mB (c23, s23))
   const PlanarArmParams& r = p.arm;
@@ -175,10 +200,10 @@ MobileArm::MobileArm(const MobileArmParams& params) : p_(params) { p_.validate()
 
 void MobileArm::kinematics(const ConstVec& q, ModelData& data) const noexcept {
   // One set of sines and cosines serves both x and J.
-  const Eigen::Vector3d qf(q(0), q(1), q(2));
-  const LinkAngles a(qf);
-  data.x = tip(p_, qf, a);
-  data.J = tip_jacobian(p_, a);
+  mobile_arm::Terms t;
+  mobile_arm::kinematics(p_, Eigen::Vector3d(q(0), q(1), q(2)), t);
+  data.x = t.x;
+  data.J = t.J;
 }
 
 void MobileArm::jdot_qdot(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept {
@@ -191,6 +216,18 @@ void MobileArm::dynamics(const ConstVec& q, const ConstVec& qdot, ModelData& dat
   const LinkAngles a(Eigen::Vector3d(q(0), q(1), q(2)));
   data.H = mobile_arm::inertia_at(p_, a);
   data.C = mobile_arm::bias_at(p_, a, Eigen::Vector3d(qdot(0), qdot(1), qdot(2)));
+}
+
+void MobileArm::all_terms(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept {
+  // kinematics(), jdot_qdot() and dynamics() on one set of sines and cosines.
+  mobile_arm::Terms t;
+  mobile_arm::all_terms(p_, Eigen::Vector3d(q(0), q(1), q(2)),
+                        Eigen::Vector3d(qdot(0), qdot(1), qdot(2)), t);
+  data.x = t.x;
+  data.J = t.J;
+  data.jdot_qdot = t.jdot_qdot;
+  data.H = t.H;
+  data.C = t.C;
 }
 
 void MobileArm::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const ConstVec& tau,

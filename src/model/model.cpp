@@ -33,6 +33,12 @@ void solve_spd_fixed(const Eigen::MatrixXd& h, Eigen::Ref<Eigen::VectorXd> x) no
 
 }  // namespace
 
+void Model::all_terms(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept {
+  kinematics(q, data);
+  jdot_qdot(q, qdot, data);
+  dynamics(q, qdot, data);
+}
+
 void Model::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const ConstVec& tau,
                              ModelData& data, Eigen::Ref<Eigen::VectorXd> qddot) const noexcept {
   dynamics(q, qdot, data);

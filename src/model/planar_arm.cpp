@@ -90,16 +90,25 @@ Eigen::Matrix2d jacobian(const PlanarArmParams& p, const Eigen::Vector2d& q) noe
   return tip_jacobian(p, LinkAngles(q));
 }
 
-Eigen::Vector2d jdot_qdot(const PlanarArmParams& p, const Eigen::Vector2d& q,
-                          const Eigen::Vector2d& qdot) noexcept {
+namespace {
+
+/// (2 x 1) Jdot qdot from the link angles' sines and cosines.
+Eigen::Vector2d jdot_qdot_at(const PlanarArmParams& p, const LinkAngles& a,
+                             const Eigen::Vector2d& qdot) noexcept {
   // Each link's term rotates at its absolute rate w: d/dt (c, s) = w (-s, c), so with
   // qddot = 0 its acceleration is -w^2 (c, s): the centripetal pull toward each joint.
-  const LinkAngles a(q);
   const double w1 = qdot(0);
   const double w12 = qdot(0) + qdot(1);
   const double k1 = p.l1 * w1 * w1;
   const double k2 = p.l2 * w12 * w12;
   return Eigen::Vector2d(-k1 * a.c1 - k2 * a.c12, -k1 * a.s1 - k2 * a.s12);
+}
+
+}  // namespace
+
+Eigen::Vector2d jdot_qdot(const PlanarArmParams& p, const Eigen::Vector2d& q,
+                          const Eigen::Vector2d& qdot) noexcept {
+  return jdot_qdot_at(p, LinkAngles(q), qdot);
 }
 
 Eigen::Matrix2d inertia_from_cos(const PlanarArmParams& p, double c2) noexcept {
@@ -152,6 +161,22 @@ Eigen::Vector2d bias(const PlanarArmParams& p, const Eigen::Vector2d& q,
   return bias_at(p, LinkAngles(q), qdot);
 }
 
+void kinematics(const PlanarArmParams& p, const Eigen::Vector2d& q, Terms& t) noexcept {
+  const LinkAngles a(q);
+  t.x = tip(p, a);
+  t.J = tip_jacobian(p, a);
+}
+
+void all_terms(const PlanarArmParams& p, const Eigen::Vector2d& q, const Eigen::Vector2d& qdot,
+               Terms& t) noexcept {
+  const LinkAngles a(q);
+  t.x = tip(p, a);
+  t.J = tip_jacobian(p, a);
+  t.jdot_qdot = jdot_qdot_at(p, a, qdot);
+  t.H = inertia_from_cos(p, a.c2);
+  t.C = bias_at(p, a, qdot);
+}
+
 double potential_energy(const PlanarArmParams& p, const Eigen::Vector2d& q) noexcept {
   // V = -g . (m1 p_c1 + m2 p_c2) = -g . (mA (c1, s1) + mB (c12, s12))
   const LinkAngles a(q);
@@ -166,9 +191,10 @@ PlanarArm::PlanarArm(const PlanarArmParams& params) : p_(params) { p_.validate()
 
 void PlanarArm::kinematics(const ConstVec& q, ModelData& data) const noexcept {
   // One set of sines and cosines serves both x and J.
-  const LinkAngles a(Eigen::Vector2d(q(0), q(1)));
-  data.x = tip(p_, a);
-  data.J = tip_jacobian(p_, a);
+  planar_arm::Terms t;
+  planar_arm::kinematics(p_, Eigen::Vector2d(q(0), q(1)), t);
+  data.x = t.x;
+  data.J = t.J;
 }
 
 void PlanarArm::jdot_qdot(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept {
@@ -181,6 +207,17 @@ void PlanarArm::dynamics(const ConstVec& q, const ConstVec& qdot, ModelData& dat
   const LinkAngles a(Eigen::Vector2d(q(0), q(1)));
   data.H = planar_arm::inertia_from_cos(p_, a.c2);
   data.C = planar_arm::bias_at(p_, a, Eigen::Vector2d(qdot(0), qdot(1)));
+}
+
+void PlanarArm::all_terms(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept {
+  // kinematics(), jdot_qdot() and dynamics() on one set of sines and cosines.
+  planar_arm::Terms t;
+  planar_arm::all_terms(p_, Eigen::Vector2d(q(0), q(1)), Eigen::Vector2d(qdot(0), qdot(1)), t);
+  data.x = t.x;
+  data.J = t.J;
+  data.jdot_qdot = t.jdot_qdot;
+  data.H = t.H;
+  data.C = t.C;
 }
 
 void PlanarArm::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const ConstVec& tau,

@@ -31,13 +31,19 @@ std::uint64_t splitmix64(std::uint64_t x) noexcept {
   return x ^ (x >> 31);
 }
 
-/// log.col(k) = v (v has log.rows() entries: n or m, as SimLog::allocate sized it) by an
-/// element loop. Eigen's run-time-sized copy first works out an aligned packet range, which
-/// for the chapter's 2- and 3-entry columns is most of its cost; a step writes ten columns.
-template <typename Vec>
+/// log.col(k) = v (v has log.rows() entries: n or m, as SimLog::allocate sized it). R: that
+/// length at compile time (a fixed-size copy), or Eigen::Dynamic: an element loop, since
+/// Eigen's run-time-sized copy first works out an aligned packet range, which for short
+/// columns is most of its cost; a step writes ten columns.
+template <int R, typename Vec>
 void put_column(Eigen::MatrixXd& log, Eigen::Index k, const Vec& v) noexcept {
   double* col = log.data() + k * log.rows();
-  for (Eigen::Index i = 0; i < log.rows(); ++i) col[i] = v(i);
+  if constexpr (R == Eigen::Dynamic) {
+    for (Eigen::Index i = 0; i < log.rows(); ++i) col[i] = v(i);
+  } else {
+    Eigen::Map<Eigen::Matrix<double, R, 1>> dst(col);
+    dst = v;
+  }
 }
 
 constexpr std::uint64_t kNoiseStream = 1;
@@ -83,7 +89,11 @@ Simulation::Simulation(const Model& model, const Trajectory& trajectory, Control
       config_(config),
       n_(model.dof()),
       m_(model.task_dim()),
-      samples_(0) {
+      samples_(0),
+      position_dim_(model.position_dim()),
+      has_joint_terms_(config.joint_terms.gravity_compensation || config.joint_terms.has_posture()),
+      needs_dynamics_(controller.needs_dynamics()),
+      step_fn_(choose_step(n_, m_)) {
   config_.validate(n_);
   auto size_error = [](const std::string& what) { throw std::invalid_argument("Simulation: " + what); };
   if (trajectory.dim() != m_)
@@ -162,39 +172,63 @@ void Simulation::end(DivergenceReason why, double t) noexcept {
   }
 }
 
-bool Simulation::step() noexcept {
+bool Simulation::step() noexcept { return (this->*step_fn_)(); }
+
+template <int N, int M>
+bool Simulation::step_sized() noexcept {
+  // Fixed-size views of the run-time-sized members: for the chapter's robots (N = M = 2 or 3)
+  // every copy, product and loop below has compile-time length.
+  using VecN = Eigen::Matrix<double, N, 1>;
+  using VecM = Eigen::Matrix<double, M, 1>;
+  using MatMN = Eigen::Matrix<double, M, N>;
+  constexpr int D = N == Eigen::Dynamic ? Eigen::Dynamic : 2 * N + 1;
+  const Eigen::Index n = N == Eigen::Dynamic ? n_ : N;
+  const Eigen::Index m = M == Eigen::Dynamic ? m_ : M;
+  using VecD = Eigen::Matrix<double, D, 1>;
+
   if (done_) return false;
   const double t = static_cast<double>(k_) * config_.dt;
-  const auto q = y_.head(n_);
-  const auto qdot = y_.segment(n_, n_);
-  if (!y_.allFinite()) {
+  const Eigen::Map<const VecN> q(y_.data(), n), qdot(y_.data() + n, n);
+  if (!Eigen::Map<const VecD>(y_.data(), 2 * n + 1).allFinite()) {
     end(DivergenceReason::non_finite_state, t);
     return false;
   }
 
   // 1. Measure.
+  Eigen::Map<VecN> q_meas(q_meas_.data(), n), qdot_meas(qdot_meas_.data(), n);
   const auto& noise = config_.noise;
-  for (Eigen::Index i = 0; i < n_; ++i) {
-    q_meas_(i) = q(i) + (noise.q_absolute > 0.0 ? noise.q_absolute * normal_(noise_rng_) : 0.0);
-    qdot_meas_(i) =
-        qdot(i) * (1.0 + (noise.qdot_relative > 0.0 ? noise.qdot_relative * normal_(noise_rng_) : 0.0));
+  const bool q_noise = noise.q_absolute > 0.0;
+  if (q_noise || noise.qdot_relative > 0.0) {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      q_meas(i) = q(i) + (q_noise ? noise.q_absolute * normal_(noise_rng_) : 0.0);
+      qdot_meas(i) = qdot(i) * (1.0 + (noise.qdot_relative > 0.0
+                                           ? noise.qdot_relative * normal_(noise_rng_)
+                                           : 0.0));
+    }
+  } else {
+    q_meas = q;
+    qdot_meas = qdot;
   }
 
   // 2. Kinematics and errors, at the measured state; the true x for the log.
-  if (noise.q_absolute > 0.0) {
+  Eigen::Map<VecM> x_true(x_true_.data(), m);
+  const Eigen::Map<const VecM> x(sense_.x.data(), m);
+  if (q_noise) {
     model_.kinematics(q, sense_);
-    x_true_ = sense_.x;
+    x_true = x;
   }
-  model_.kinematics(q_meas_, sense_);
-  if (noise.q_absolute <= 0.0) x_true_ = sense_.x;
+  // MB also reads Jdot qdot, H and C: one all_terms() call shares the model's trigonometry.
+  if (needs_dynamics_) model_.all_terms(q_meas_, qdot_meas_, sense_);
+  else model_.kinematics(q_meas_, sense_);
+  if (!q_noise) x_true = x;
   trajectory_.evaluate(t, x_des_, xdot_des_, xddot_des_);
   model_.task_error(x_des_, sense_.x, input_.e);
-  input_.edot = xdot_des_;
-  input_.edot.noalias() -= sense_.J * qdot_meas_;
-  input_.J = sense_.J;
-  if (controller_.needs_dynamics()) {
-    model_.jdot_qdot(q_meas_, qdot_meas_, sense_);
-    model_.dynamics(q_meas_, qdot_meas_, sense_);
+  const Eigen::Map<const MatMN> J(sense_.J.data(), m, n);
+  Eigen::Map<VecM> edot(input_.edot.data(), m);
+  edot = Eigen::Map<const VecM>(xdot_des_.data(), m);
+  edot.noalias() -= J * qdot_meas;  // no temporary, also at run-time sizes
+  Eigen::Map<MatMN>(input_.J.data(), m, n) = J;
+  if (needs_dynamics_) {
     input_.xddot_des = xddot_des_;
     input_.H = sense_.H;
     input_.C = sense_.C;
@@ -205,43 +239,51 @@ bool Simulation::step() noexcept {
   const Status status = controller_.update(input_, output_);
   if (status != Status::Ok) {
     ++result_.law_faults;
-  } else if (!add_joint_terms()) {
+  } else if (has_joint_terms_ && !add_joint_terms()) {
     // Non-finite joint-space terms: the safe command, as for a law fault.
     output_.Q.setZero();
     ++result_.law_faults;
   }
+  const Eigen::Map<const VecN> Q(output_.Q.data(), n);
+  Eigen::Map<VecN> q_applied(q_applied_.data(), n);
   const auto& dist = config_.disturbance;
-  for (Eigen::Index i = 0; i < n_; ++i) {
-    double d = 0.0;
-    if (dist.kind == ActuatorDisturbance::Kind::constant) d = dist.constant;
-    if (dist.kind == ActuatorDisturbance::Kind::uniform) d = uniform_(disturbance_rng_);
-    double qa = output_.Q(i) * (1.0 + dist.amplitude * d);
-    if (config_.saturation.limit.size() != 0) {
-      const double lim = config_.saturation.limit(i);
-      qa = qa > lim ? lim : (qa < -lim ? -lim : qa);
-    }
-    q_applied_(i) = qa;
+  switch (dist.kind) {
+    case ActuatorDisturbance::Kind::none: q_applied = Q; break;
+    case ActuatorDisturbance::Kind::constant:
+      q_applied = Q * (1.0 + dist.amplitude * dist.constant);
+      break;
+    case ActuatorDisturbance::Kind::uniform:
+      for (Eigen::Index i = 0; i < n; ++i)
+        q_applied(i) = Q(i) * (1.0 + dist.amplitude * uniform_(disturbance_rng_));
+      break;
+  }
+  if (config_.saturation.limit.size() != 0) {
+    const Eigen::Map<const VecN> lim(config_.saturation.limit.data(), n);
+    for (Eigen::Index i = 0; i < n; ++i)
+      q_applied(i) = q_applied(i) > lim(i) ? lim(i) : (q_applied(i) < -lim(i) ? -lim(i) : q_applied(i));
   }
 
-  // 4. Log.
-  model_.task_error(x_des_, x_true_, e_true_);
+  // 4. Log. Without q noise the true x is the measured one, so the true error is the law's e.
+  Eigen::Map<VecM> e_true(e_true_.data(), m);
+  if (q_noise) model_.task_error(x_des_, x_true_, e_true_);
+  else e_true = Eigen::Map<const VecM>(input_.e.data(), m);
   SimLog& log = result_.log;
   log.t(k_) = t;
-  put_column(log.q, k_, q);
-  put_column(log.qdot, k_, qdot);
-  put_column(log.qdot_meas, k_, qdot_meas_);
-  put_column(log.x, k_, x_true_);
-  put_column(log.x_des, k_, x_des_);
-  put_column(log.e, k_, e_true_);
-  put_column(log.Q_cmd, k_, output_.Q);
-  put_column(log.Q_applied, k_, q_applied_);
-  put_column(log.F, k_, output_.F);
-  put_column(log.Kt, k_, output_.Kt);
-  log.energy(k_) = y_(2 * n_);
+  put_column<N>(log.q, k_, q);
+  put_column<N>(log.qdot, k_, qdot);
+  put_column<N>(log.qdot_meas, k_, qdot_meas);
+  put_column<M>(log.x, k_, x_true);
+  put_column<M>(log.x_des, k_, x_des_);
+  put_column<M>(log.e, k_, e_true);
+  put_column<N>(log.Q_cmd, k_, Q);
+  put_column<N>(log.Q_applied, k_, q_applied);
+  put_column<M>(log.F, k_, output_.F);
+  put_column<M>(log.Kt, k_, output_.Kt);
+  log.energy(k_) = y_(2 * n);
   log.status[static_cast<std::size_t>(k_)] = static_cast<std::uint8_t>(status);
   log.samples = k_ + 1;
 
-  const double pos_error = e_true_.head(model_.position_dim()).norm();
+  const double pos_error = e_true.head(position_dim_).norm();
   if (!(pos_error <= config_.divergence_error)) {
     end(DivergenceReason::error_threshold, t);
     return false;
@@ -256,6 +298,12 @@ bool Simulation::step() noexcept {
   plant_->advance(y_, q_applied_, t, config_.dt, config_.substeps);
   ++k_;
   return true;
+}
+
+Simulation::StepFn Simulation::choose_step(Eigen::Index n, Eigen::Index m) noexcept {
+  if (n == 2 && m == 2) return &Simulation::step_sized<2, 2>;
+  if (n == 3 && m == 3) return &Simulation::step_sized<3, 3>;
+  return &Simulation::step_sized<Eigen::Dynamic, Eigen::Dynamic>;
 }
 
 SimResult Simulation::run() && {

@@ -28,6 +28,22 @@ struct MobileArmParams {
 };
 
 namespace mobile_arm {
+/// The terms at one state, fixed-size: what `MobileArm`'s kinematics() and all_terms() write
+/// into a ModelData.
+struct Terms {
+  Eigen::Vector3d x;          ///< (3 x 1) task coordinates (x, y, theta), m, m, rad
+  Eigen::Matrix3d J;          ///< (3 x 3) Jacobian dx/dq
+  Eigen::Vector3d jdot_qdot;  ///< (3 x 1) Jdot(q, qdot) qdot
+  Eigen::Matrix3d H;          ///< (3 x 3) joint-space inertia H(q)
+  Eigen::Vector3d C;          ///< (3 x 1) C(q, qdot), N, N m, N m
+};
+/// t.x and t.J from one set of sines and cosines (the other fields are left as they are);
+/// the same bits as position() and jacobian().
+void kinematics(const MobileArmParams& p, const Eigen::Vector3d& q, Terms& t) noexcept;
+/// Every field of t from one set of sines and cosines; the same bits as position(),
+/// jacobian(), jdot_qdot(), inertia() and bias().
+void all_terms(const MobileArmParams& p, const Eigen::Vector3d& q, const Eigen::Vector3d& qdot,
+               Terms& t) noexcept;
 /// (3 x 1) task coordinates (x, y, theta).
 Eigen::Vector3d position(const MobileArmParams& p, const Eigen::Vector3d& q) noexcept;
 /// (3 x 3) Jacobian.
@@ -61,6 +77,8 @@ class MobileArm final : public Model {
   void kinematics(const ConstVec& q, ModelData& data) const noexcept override;
   void jdot_qdot(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept override;
   void dynamics(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept override;
+  /// One set of sines and cosines for x, J, Jdot qdot, H and C.
+  void all_terms(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept override;
   /// Closed form: H and C from one set of sines and cosines, qddot by the 3 x 3 cofactor
   /// inverse (one division). `data` is not used.
   void forward_dynamics(const ConstVec& q, const ConstVec& qdot, const ConstVec& tau,

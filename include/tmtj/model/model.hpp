@@ -74,6 +74,12 @@ class Model {
   /// Writes `data.H` = H(q) and `data.C` = C(q, qdot).
   virtual void dynamics(const ConstVec& q, const ConstVec& qdot,
                         ModelData& data) const noexcept = 0;
+  /// Everything the model-based law reads at (q, qdot): data.x and data.J (kinematics()),
+  /// data.jdot_qdot (jdot_qdot()), data.H and data.C (dynamics()), each with the same bits
+  /// as its own call writes. Default: the three calls in turn. The closed-form models
+  /// override it to compute their sines and cosines once, as Pinocchio's computeAllTerms
+  /// shares one pass over the tree. noexcept, allocation-free.
+  virtual void all_terms(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept;
   /// Forward dynamics: qddot = H(q)^-1 (tau - C(q, qdot)) ((n x 1), sized), the joint
   /// accelerations under the generalized forces tau ((n x 1)), as Pinocchio's aba. What a
   /// plant integrates. Default: dynamics() into `data`, then a Cholesky solve (fixed-size for

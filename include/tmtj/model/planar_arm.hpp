@@ -36,6 +36,22 @@ struct PlanarArmParams {
 };
 
 namespace planar_arm {
+/// The terms at one state, fixed-size: what `PlanarArm`'s kinematics() and all_terms() write
+/// into a ModelData.
+struct Terms {
+  Eigen::Vector2d x;          ///< (2 x 1) end-effector position x(q), m
+  Eigen::Matrix2d J;          ///< (2 x 2) Jacobian dx/dq
+  Eigen::Vector2d jdot_qdot;  ///< (2 x 1) Jdot(q, qdot) qdot, m/s^2
+  Eigen::Matrix2d H;          ///< (2 x 2) joint-space inertia H(q), kg m^2
+  Eigen::Vector2d C;          ///< (2 x 1) C(q, qdot), N m
+};
+/// t.x and t.J from one set of sines and cosines (the other fields are left as they are);
+/// the same bits as position() and jacobian().
+void kinematics(const PlanarArmParams& p, const Eigen::Vector2d& q, Terms& t) noexcept;
+/// Every field of t from one set of sines and cosines; the same bits as position(),
+/// jacobian(), jdot_qdot(), inertia() and bias().
+void all_terms(const PlanarArmParams& p, const Eigen::Vector2d& q, const Eigen::Vector2d& qdot,
+               Terms& t) noexcept;
 /// (2 x 1) end-effector position x(q), m.
 Eigen::Vector2d position(const PlanarArmParams& p, const Eigen::Vector2d& q) noexcept;
 /// (2 x 2) Jacobian dx/dq.
@@ -72,6 +88,8 @@ class PlanarArm final : public Model {
   void kinematics(const ConstVec& q, ModelData& data) const noexcept override;
   void jdot_qdot(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept override;
   void dynamics(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept override;
+  /// One set of sines and cosines for x, J, Jdot qdot, H and C.
+  void all_terms(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept override;
   /// Closed form: H and C from one sin/cos pair of q2 (and of q1 only with gravity), then
   /// qddot by the 2 x 2 inverse (one division). `data` is not used.
   void forward_dynamics(const ConstVec& q, const ConstVec& qdot, const ConstVec& tau,

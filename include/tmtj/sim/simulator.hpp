@@ -8,7 +8,8 @@
 ///   2. kinematics x(q_m), J(q_m); errors e = task_error(x_des, x) (the model's: x_des - x for
 ///      positions and planar angles, the rotation vector of R_des R^T for the rx, ry, rz axes
 ///      of a pose task, see Model::task_error), edot = xdot_des - J qdot_m;
-///      for MB also H, C, Jdot qdot at (q_m, qdot_m) and xddot_des
+///      for MB also H, C, Jdot qdot at (q_m, qdot_m) and xddot_des (one Model::all_terms
+///      call in place of kinematics, so the model's trigonometry is shared)
 ///   3. the law's update -> Q; if the law's step was Ok, the optional joint-space terms
 ///      (`SimConfig::joint_terms`, control/joint_terms.hpp: gravity compensation G(q_m), the
 ///      null-space posture term); the actuator makes Q_a (disturbance, saturation:
@@ -24,7 +25,10 @@
 /// end-effector position-error norm exceeds `divergence_error` (that sample is logged); it
 /// ends early and keeps what it logged.
 ///
-/// `Simulation` allocates everything at construction; `step()` never allocates.
+/// `Simulation` allocates everything at construction; `step()` never allocates. For the
+/// chapter's robots (n = m = 2 or 3) the step runs with compile-time vector sizes over the same
+/// run-time-sized storage (chosen once at construction); other sizes take the same code with
+/// run-time sizes. Both give the same log.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -114,6 +118,13 @@ class Simulation {
   const Plant& plant() const noexcept { return *plant_; }
 
  private:
+  using StepFn = bool (Simulation::*)() noexcept;
+
+  /// step() with the joint and task vectors at compile-time sizes N x M (2 x 2, 3 x 3) or
+  /// run-time sizes (Eigen::Dynamic); chosen once, at construction, by `choose_step`.
+  template <int N, int M>
+  bool step_sized() noexcept;
+  static StepFn choose_step(Eigen::Index n, Eigen::Index m) noexcept;
   /// Adds the joint-space terms to output_.Q; false if they were not finite.
   bool add_joint_terms() noexcept;
   void end(DivergenceReason why, double t) noexcept;
@@ -123,6 +134,10 @@ class Simulation {
   Controller& controller_;
   SimConfig config_;
   Eigen::Index n_, m_, samples_;
+  Eigen::Index position_dim_;   // the model's leading position axes (the divergence norm)
+  bool has_joint_terms_;        // gravity compensation or a posture term is configured
+  bool needs_dynamics_;         // the law reads H, C, Jdot qdot (MB)
+  StepFn step_fn_;
   Eigen::Index k_ = 0;
   bool done_ = false;
 
