@@ -91,8 +91,6 @@ Simulation::Simulation(const Model& model, const Trajectory& trajectory, Control
       m_(model.task_dim()),
       samples_(0),
       position_dim_(model.position_dim()),
-      has_joint_terms_(config.joint_terms.gravity_compensation || config.joint_terms.has_posture()),
-      needs_dynamics_(controller.needs_dynamics()),
       step_fn_(choose_step(n_, m_)) {
   config_.validate(n_);
   auto size_error = [](const std::string& what) { throw std::invalid_argument("Simulation: " + what); };
@@ -150,6 +148,8 @@ Simulation::Simulation(const Model& model, const Trajectory& trajectory, Control
 
 bool Simulation::add_joint_terms() noexcept {
   const JointTerms& jt = config_.joint_terms;
+  // Without joint terms Q is the law's Ok output, finite by the law's own guard.
+  if (!jt.gravity_compensation && !posture_) return true;
   if (jt.gravity_compensation) {
     // G(q) = C(q, 0): the gravity load at the measured configuration.
     model_.dynamics(q_meas_, zeros_, gravity_);
@@ -218,7 +218,8 @@ bool Simulation::step_sized() noexcept {
     x_true = x;
   }
   // MB also reads Jdot qdot, H and C: one all_terms() call shares the model's trigonometry.
-  if (needs_dynamics_) model_.all_terms(q_meas_, qdot_meas_, sense_);
+  const bool mb = controller_.needs_dynamics();
+  if (mb) model_.all_terms(q_meas_, qdot_meas_, sense_);
   else model_.kinematics(q_meas_, sense_);
   if (!q_noise) x_true = x;
   trajectory_.evaluate(t, x_des_, xdot_des_, xddot_des_);
@@ -228,7 +229,7 @@ bool Simulation::step_sized() noexcept {
   edot = Eigen::Map<const VecM>(xdot_des_.data(), m);
   edot.noalias() -= J * qdot_meas;  // no temporary, also at run-time sizes
   Eigen::Map<MatMN>(input_.J.data(), m, n) = J;
-  if (needs_dynamics_) {
+  if (mb) {
     input_.xddot_des = xddot_des_;
     input_.H = sense_.H;
     input_.C = sense_.C;
@@ -239,7 +240,7 @@ bool Simulation::step_sized() noexcept {
   const Status status = controller_.update(input_, output_);
   if (status != Status::Ok) {
     ++result_.law_faults;
-  } else if (has_joint_terms_ && !add_joint_terms()) {
+  } else if (!add_joint_terms()) {
     // Non-finite joint-space terms: the safe command, as for a law fault.
     output_.Q.setZero();
     ++result_.law_faults;

@@ -28,7 +28,7 @@
 /// `Simulation` allocates everything at construction; `step()` never allocates. For the
 /// chapter's robots (n = m = 2 or 3) the step runs with compile-time vector sizes over the same
 /// run-time-sized storage (chosen once at construction); other sizes take the same code with
-/// run-time sizes. Both give the same log.
+/// run-time sizes.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -125,7 +125,8 @@ class Simulation {
   template <int N, int M>
   bool step_sized() noexcept;
   static StepFn choose_step(Eigen::Index n, Eigen::Index m) noexcept;
-  /// Adds the joint-space terms to output_.Q; false if they were not finite.
+  /// Adds the joint-space terms to output_.Q, if any are configured; false if they were not
+  /// finite.
   bool add_joint_terms() noexcept;
   void end(DivergenceReason why, double t) noexcept;
 
@@ -135,8 +136,6 @@ class Simulation {
   SimConfig config_;
   Eigen::Index n_, m_, samples_;
   Eigen::Index position_dim_;   // the model's leading position axes (the divergence norm)
-  bool has_joint_terms_;        // gravity compensation or a posture term is configured
-  bool needs_dynamics_;         // the law reads H, C, Jdot qdot (MB)
   StepFn step_fn_;
   Eigen::Index k_ = 0;
   bool done_ = false;
