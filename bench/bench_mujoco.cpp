@@ -2,10 +2,13 @@
 /// The MuJoCo backend (issue 5), built only with tmtj_mujoco:
 ///   mujoco/panda/terms_tj                 x, J of the 7-DoF Panda (pose task, m = 6) from MuJoCo:
 ///                                         what TJ, MTJ, TMTJ need per step
-///   mujoco/panda/terms_mb                 x, J, Jdot qdot, H, C: what a model-based law needs
+///   mujoco/panda/terms_mb                 x, J, Jdot qdot, H, C: what a model-based law needs,
+///                                         in one all_terms() pass (as the Simulation asks)
+///   mujoco/panda/terms_mb_separate        the same from kinematics(), jdot_qdot(), dynamics()
 ///   mujoco/panda/tmtj_step                terms_tj + orientation error + TMTJ update (N = 7, M = 6)
 ///   mujoco/panda/tmtj_step_gravity        the same with gravity compensation (+ G(q) from MuJoCo)
 ///   mujoco/mobile_arm/mb_step             MB on the 3-DoF mobile arm with MuJoCo-computed terms
+///                                         (all_terms(), as the Simulation)
 ///                                         (MB needs a square J: not applicable to the Panda's
 ///                                         6 x 7), beside
 ///   closedform/mobile_arm/mb_step         the same step with the closed-form terms
@@ -52,7 +55,9 @@ const MujocoModel& panda() {
   return m;
 }
 
-void bench_panda_terms(benchmark::State& state, bool mb) {
+enum class Terms { task, all, separate };
+
+void bench_panda_terms(benchmark::State& state, Terms terms) {
   const MujocoModel& p = panda();
   ModelData d = p.make_data();
   VectorXd q = panda_q();
@@ -61,10 +66,14 @@ void bench_panda_terms(benchmark::State& state, bool mb) {
   for (auto _ : state) {
     q(0) += dq;  // a new state each time (no caching anywhere, but keep the compiler honest)
     dq = -dq;
-    p.kinematics(q, d);
-    if (mb) {
-      p.jdot_qdot(q, qdot, d);
-      p.dynamics(q, qdot, d);
+    switch (terms) {
+      case Terms::task: p.kinematics(q, d); break;
+      case Terms::all: p.all_terms(q, qdot, d); break;
+      case Terms::separate:
+        p.kinematics(q, d);
+        p.jdot_qdot(q, qdot, d);
+        p.dynamics(q, qdot, d);
+        break;
     }
     benchmark::DoNotOptimize(d.J.data());
     benchmark::DoNotOptimize(d.H.data());
@@ -125,9 +134,7 @@ void bench_mobile_mb(benchmark::State& state, const ModelT& model) {
   for (auto _ : state) {
     q(0) += dq;
     dq = -dq;
-    model.kinematics(q, d);
-    model.jdot_qdot(q, qdot, d);
-    model.dynamics(q, qdot, d);
+    model.all_terms(q, qdot, d);
     in.e = x_des - d.x;
     in.edot.noalias() = -d.J * qdot;
     in.J = d.J;
@@ -157,9 +164,11 @@ void bench_plant(benchmark::State& state, Plant& plant, VectorXd y0, const Vecto
 
 [[maybe_unused]] const bool registered = [] {
   benchmark::RegisterBenchmark("mujoco/panda/terms_tj",
-                               [](benchmark::State& s) { bench_panda_terms(s, false); });
+                               [](benchmark::State& s) { bench_panda_terms(s, Terms::task); });
   benchmark::RegisterBenchmark("mujoco/panda/terms_mb",
-                               [](benchmark::State& s) { bench_panda_terms(s, true); });
+                               [](benchmark::State& s) { bench_panda_terms(s, Terms::all); });
+  benchmark::RegisterBenchmark("mujoco/panda/terms_mb_separate",
+                               [](benchmark::State& s) { bench_panda_terms(s, Terms::separate); });
   benchmark::RegisterBenchmark("mujoco/panda/tmtj_step",
                                [](benchmark::State& s) { bench_panda_tmtj(s, false); });
   benchmark::RegisterBenchmark("mujoco/panda/tmtj_step_gravity",

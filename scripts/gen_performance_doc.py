@@ -408,16 +408,19 @@ def main(argv):
         w("## The MuJoCo backend (issue 5)")
         w("")
         w("bench/bench_mujoco.cpp. `mujoco/panda/terms_tj`: x and J of the 7-DoF Panda (6-D pose")
-        w("task) from MuJoCo, what TJ, MTJ, TMTJ need; `terms_mb`: also Jdot qdot, H, C;")
+        w("task) from MuJoCo, what TJ, MTJ, TMTJ need; `terms_mb`: also Jdot qdot, H, C, in one")
+        w("`all_terms()` pass (mj_kinematics, mj_comPos, mj_comVel once; as the Simulation asks),")
+        w("`terms_mb_separate`: the same from kinematics(), jdot_qdot() and dynamics() in turn;")
         w("`tmtj_step`: terms + orientation error + TMTJ (N = 7, M = 6); `_gravity`: plus G(q).")
-        w("MB needs a square J, so its MuJoCo-terms step is measured on the 3-DoF mobile arm,")
-        w("beside the same step with the closed-form terms. `plant/<robot>/<rk4|mujoco>`: one")
+        w("MB needs a square J, so its MuJoCo-terms step (all_terms()) is measured on the 3-DoF")
+        w("mobile arm, beside the same step with the closed-form terms. `plant/<robot>/<rk4|mujoco>`: one")
         w("control period of the plant (10 ms for the chapter's robots, 1 ms for the Panda): our")
         w("RK4 of the model's forward dynamics against MuJoCo's own mj_step RK4.")
         w("")
         w("| benchmark | median | cv |")
         w("| --- | --- | --- |")
-        for name in ("mujoco/panda/terms_tj", "mujoco/panda/terms_mb", "mujoco/panda/tmtj_step",
+        for name in ("mujoco/panda/terms_tj", "mujoco/panda/terms_mb",
+                     "mujoco/panda/terms_mb_separate", "mujoco/panda/tmtj_step",
                      "mujoco/panda/tmtj_step_gravity", "mujoco/mobile_arm/mb_step",
                      "closedform/mobile_arm/mb_step"):
             if R.has(name):
@@ -434,6 +437,10 @@ def main(argv):
             w(f"On the Panda the model-based terms alone (`terms_mb`, {fmt_ns(R.med('mujoco/panda/terms_mb'))}) "
               f"cost {R.med('mujoco/panda/terms_mb') / R.med('mujoco/panda/tmtj_step'):.1f}x the whole TMTJ step "
               f"with its kinematics ({fmt_ns(R.med('mujoco/panda/tmtj_step'))}).")
+            if R.has("mujoco/panda/terms_mb_separate"):
+                w(f"The three separate calls take {fmt_ns(R.med('mujoco/panda/terms_mb_separate'))}, "
+                  f"{R.med('mujoco/panda/terms_mb_separate') / R.med('mujoco/panda/terms_mb'):.2f}x "
+                  f"the one pass.")
             w("")
 
     # ------------------------------------------------------------------------------------

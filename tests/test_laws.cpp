@@ -23,6 +23,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -1736,6 +1737,41 @@ TEST(Controller, FixedSizeTwinMatchesTheDynamicLaw) {
     check(TmtjLaw<>(chapter_params<TmtjLaw<>>(n), n));
     check(MbLaw<>(chapter_params<MbLaw<>>(n), n));
   }
+}
+
+// fixed<K>(): the held K x K law filled and stepped in place (the Simulation's path) gives
+// the bits of update(in, out) on the same samples; other sizes have no fixed<K>().
+TEST(Controller, FixedInPlaceEqualsUpdate) {
+  auto check = [](auto proto, auto k_tag) {
+    constexpr int K = decltype(k_tag)::value;
+    using Law = decltype(proto);
+    Controller c{Law(proto)}, in_place{Law(proto)};
+    auto* held = in_place.fixed<K>();
+    ASSERT_NE(held, nullptr);
+    EXPECT_EQ(in_place.fixed<K == 2 ? 3 : 2>(), nullptr);
+    Controller::Input in = c.make_input();
+    Controller::Output out = c.make_output();
+    for (int k = 0; k < 60; ++k) {
+      fill_sample(in, k);
+      if (k == 20) in.e(0) = kNaN;  // a bad sample: the same safe output
+      copy_input(in, held->in);
+      ASSERT_EQ(c.update(in, out), held->update()) << k;
+      ASSERT_TRUE(same(out.Q, held->out.Q)) << Law::kName << " " << k;
+      ASSERT_TRUE(same(out.F, held->out.F)) << Law::kName << " " << k;
+      ASSERT_TRUE(same(out.Kt, held->out.Kt)) << Law::kName << " " << k;
+    }
+  };
+  using Two = std::integral_constant<int, 2>;
+  using Three = std::integral_constant<int, 3>;
+  check(TjLaw<>(chapter_params<TjLaw<>>(2), 2), Two{});
+  check(MtjLaw<>(chapter_params<MtjLaw<>>(3), 3), Three{});
+  check(TmtjLaw<>(chapter_params<TmtjLaw<>>(2), 2), Two{});
+  check(TmtjLaw<>(chapter_params<TmtjLaw<>>(3), 3), Three{});
+  check(MbLaw<>(chapter_params<MbLaw<>>(2), 2), Two{});
+  check(MbLaw<>(chapter_params<MbLaw<>>(3), 3), Three{});
+  Controller dynamic(TmtjLaw<>(chapter_params<TmtjLaw<>>(4), 4));
+  EXPECT_EQ(dynamic.fixed<2>(), nullptr);
+  EXPECT_EQ(dynamic.fixed<3>(), nullptr);
 }
 
 TEST(Controller, MbMismatchedModelTermsThroughController) {

@@ -297,6 +297,32 @@ TEST_P(ChapterRobots, AllTermsEqualTheClosedFormTo1e10) {
   }
 }
 
+// all_terms() shares one pass over MuJoCo's tree: the bits of the three separate calls.
+void expect_all_terms_bits(const MujocoModel& model, std::mt19937& rng) {
+  ModelData all = model.make_data();
+  ModelData each = model.make_data();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int trial = 0; trial < 100; ++trial) {
+    const State s = random_state(model, rng);
+    all.x.setConstant(nan);
+    all.J.setConstant(nan);
+    all.jdot_qdot.setConstant(nan);
+    all.H.setConstant(nan);
+    all.C.setConstant(nan);
+    model.all_terms(s.q, s.qdot, all);
+    model.kinematics(s.q, each);
+    model.jdot_qdot(s.q, s.qdot, each);
+    model.dynamics(s.q, s.qdot, each);
+    ASSERT_EQ(all.x, each.x) << "q = " << s.q.transpose();
+    ASSERT_EQ(all.J, each.J) << "q = " << s.q.transpose();
+    ASSERT_EQ(all.jdot_qdot, each.jdot_qdot) << "q = " << s.q.transpose();
+    ASSERT_EQ(all.H, each.H) << "q = " << s.q.transpose();
+    ASSERT_EQ(all.C, each.C) << "q = " << s.q.transpose();
+  }
+}
+
+TEST_P(ChapterRobots, AllTermsHasTheBitsOfTheSeparateCalls) { expect_all_terms_bits(*mj_, rng_); }
+
 INSTANTIATE_TEST_SUITE_P(
     Cases, ChapterRobots,
     ::testing::Values(ChapterCase{"planar_horizontal", false, {0.0, 0.0}},
@@ -534,6 +560,8 @@ TEST_F(PandaModel, JacobianMatchesFiniteDifferencesOfThePose) {
                                       << Jfd;
   }
 }
+
+TEST_F(PandaModel, AllTermsHasTheBitsOfTheSeparateCalls) { expect_all_terms_bits(panda_, rng_); }
 
 TEST_F(PandaModel, JdotQdotMatchesFiniteDifferencesAlongQdot) {
   // Jdot qdot = d/dt (J(q + t qdot) qdot) at t = 0, central differences.

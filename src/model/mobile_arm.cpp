@@ -132,7 +132,7 @@ Eigen::Matrix3d inertia_at(const MobileArmParams& p, const LinkAngles& a) noexce
   return H;
 }
 
-Eigen::Vector3d bias_at(const MobileArmParams& p, const LinkAngles& a,
+EIGEN_ALWAYS_INLINE Eigen::Vector3d bias_at(const MobileArmParams& p, const LinkAngles& a,
                         const Eigen::Vector3d& qdot) noexcept {
   const PlanarArmParams& r = p.arm;
   const double q2d = qdot(1);
@@ -202,8 +202,7 @@ void MobileArm::kinematics(const ConstVec& q, ModelData& data) const noexcept {
   // One set of sines and cosines serves both x and J.
   mobile_arm::Terms t;
   mobile_arm::kinematics(p_, Eigen::Vector3d(q(0), q(1), q(2)), t);
-  data.x = t.x;
-  data.J = t.J;
+  detail::store_task_terms<3>(t.x, t.J, data);
 }
 
 void MobileArm::jdot_qdot(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept {

@@ -397,12 +397,16 @@ void MujocoModel::kinematics(const ConstVec& q, ModelData& data) const noexcept 
     fill_nan(data);
     return;
   }
-  mjData* d = s->data;
-  set_position(d, q);
+  set_position(s->data, q);
+  write_task(*s, q, data);
+}
+
+void MujocoModel::write_task(MujocoScratch& s, const ConstVec& q, ModelData& data) const noexcept {
+  const mjData* d = s.data;
   if (ee_is_site_)
-    mj_jacSite(m_, d, s->jacp.data(), s->jacr.data(), ee_id_);
+    mj_jacSite(m_, d, s.jacp.data(), s.jacr.data(), ee_id_);
   else
-    mj_jacBody(m_, d, s->jacp.data(), s->jacr.data(), ee_id_);
+    mj_jacBody(m_, d, s.jacp.data(), s.jacr.data(), ee_id_);
   const double* p = ee_pos(d);
   const Eigen::Index m = task_dim();
   for (Eigen::Index r = 0; r < m; ++r) {
@@ -410,34 +414,42 @@ void MujocoModel::kinematics(const ConstVec& q, ModelData& data) const noexcept 
     if (is_position(a)) {
       const int k = position_row(a);
       data.x(r) = p[k];
-      data.J.row(r) = s->jacp.row(k);
+      data.J.row(r) = s.jacp.row(k);
     } else if (a == TaskAxis::theta) {
       double theta = theta0_;
       for (Eigen::Index i = 0; i < n_; ++i) theta += w_(i) * (q(i) - qpos0_(i));
       data.x(r) = theta;
-      data.J.row(r) = s->jacr.row(2);
+      data.J.row(r) = s.jacr.row(2);
     } else if (a == TaskAxis::rx) {
       // rx ry rz come together (validated): log(R R_ref^T), the angular rows of J.
       const Eigen::Map<const RowMajor3> R(ee_mat(d));
       const Eigen::Matrix3d rel = R * r_ref_.transpose();
       data.x.segment<3>(r) = so3::log(rel);
-      data.J.middleRows<3>(r) = s->jacr;
+      data.J.middleRows<3>(r) = s.jacr;
       r += 2;
     }
   }
 }
 
-void MujocoModel::jdot_qdot(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept {
+MujocoScratch* MujocoModel::set_state(const ConstVec& q, const ConstVec& qdot,
+                                      ModelData& data) const noexcept {
   MujocoScratch* s = scratch_of(data);
   if (s == nullptr || q.size() != n_ || qdot.size() != n_) {
     fill_nan(data);
-    return;
+    return nullptr;
   }
   mjData* d = s->data;
   for (Eigen::Index i = 0; i < n_; ++i) d->qvel[i] = qdot(i);
   set_position(d, q);
   mj_comVel(m_, d);  // cvel, cdof_dot
+  return s;
+}
 
+void MujocoModel::jdot_qdot(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept {
+  if (MujocoScratch* s = set_state(q, qdot, data)) write_bias_acceleration(s->data, data);
+}
+
+void MujocoModel::write_bias_acceleration(mjData* d, ModelData& data) const noexcept {
   // Bias accelerations: cacc[b] = cacc[parent] + sum over b's dofs of cdof_dot qvel (qacc = 0,
   // the world at rest without gravity). Com-based spatial vectors [rot; tran], as MuJoCo's.
   double* cacc = d->cacc;
@@ -483,21 +495,28 @@ void MujocoModel::jdot_qdot(const ConstVec& q, const ConstVec& qdot, ModelData& 
 }
 
 void MujocoModel::dynamics(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept {
-  MujocoScratch* s = scratch_of(data);
-  if (s == nullptr || q.size() != n_ || qdot.size() != n_) {
-    fill_nan(data);
-    return;
-  }
-  mjData* d = s->data;
-  for (Eigen::Index i = 0; i < n_; ++i) d->qvel[i] = qdot(i);
-  set_position(d, q);
+  if (MujocoScratch* s = set_state(q, qdot, data)) write_dynamics(s->data, data);
+}
+
+void MujocoModel::write_dynamics(mjData* d, ModelData& data) const noexcept {
   mj_crb(m_, d);  // qM (with any armature)
   // mj_fullM writes row-major n x n; H is symmetric and MuJoCo fills both triangles from the
   // same numbers, so the column-major storage holds the same matrix.
   mj_fullM(m_, data.H.data(), d->qM);
-  mj_comVel(m_, d);
   mj_rne(m_, d, 0, d->qfrc_bias);  // C(q, qdot): Coriolis, centripetal, gravity
   for (Eigen::Index i = 0; i < n_; ++i) data.C(i) = d->qfrc_bias[i];
+}
+
+void MujocoModel::all_terms(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept {
+  // One pass where the separate calls make three: mj_kinematics, mj_comPos and mj_comVel
+  // once. Each write_* reads only what these leave in d (mj_rne keeps its accelerations on
+  // MuJoCo's stack, so write_bias_acceleration's cacc is not among its inputs; mj_jac* read
+  // no velocities).
+  MujocoScratch* s = set_state(q, qdot, data);
+  if (s == nullptr) return;
+  write_task(*s, q, data);
+  write_bias_acceleration(s->data, data);
+  write_dynamics(s->data, data);
 }
 
 double MujocoModel::potential_energy(const ConstVec& q, ModelData& data) const noexcept {

@@ -111,22 +111,10 @@ Eigen::Vector2d jdot_qdot(const PlanarArmParams& p, const Eigen::Vector2d& q,
   return jdot_qdot_at(p, LinkAngles(q), qdot);
 }
 
-Eigen::Matrix2d inertia_from_cos(const PlanarArmParams& p, double c2) noexcept {
-  // H22 = I2 + m2 lc2^2 (link 2 about joint 2); the elbow term m2 l1 lc2 c2 couples the links.
-  const double h22 = p.I2 + p.m2 * p.lc2 * p.lc2;
-  const double e = p.m2 * p.l1 * p.lc2 * c2;
-  const double h11 = p.I1 + p.m1 * p.lc1 * p.lc1 + p.m2 * p.l1 * p.l1 + h22 + 2.0 * e;
-  const double h12 = h22 + e;
-  Eigen::Matrix2d H;
-  H << h11, h12,
-       h12, h22;
-  return H;
-}
-
 namespace {
 
 /// Coriolis and centripetal torques; they depend on q only through s2 = sin q2.
-Eigen::Vector2d coriolis_at(const PlanarArmParams& p, double s2, const Eigen::Vector2d& qdot) noexcept {
+EIGEN_ALWAYS_INLINE Eigen::Vector2d coriolis_at(const PlanarArmParams& p, double s2, const Eigen::Vector2d& qdot) noexcept {
   const double q1d = qdot(0);
   const double q2d = qdot(1);
   // h = m2 l1 lc2 s2 (= -dH12/dq2):  C1 = -h (2 q1d q2d + q2d^2),  C2 = h q1d^2
@@ -136,7 +124,7 @@ Eigen::Vector2d coriolis_at(const PlanarArmParams& p, double s2, const Eigen::Ve
 
 /// Gravity torques G = dV/dq with V = -g . (mA (c1, s1) + mB (c12, s12)), the first moments
 /// mA = m1 lc1 + m2 l1 and mB = m2 lc2:  d/dq (-g . (c, s)) = gx s - gy c.
-Eigen::Vector2d gravity_at(const PlanarArmParams& p, const LinkAngles& a) noexcept {
+EIGEN_ALWAYS_INLINE Eigen::Vector2d gravity_at(const PlanarArmParams& p, const LinkAngles& a) noexcept {
   const double gx = p.gravity.x();
   const double gy = p.gravity.y();
   const double mA = p.m1 * p.lc1 + p.m2 * p.l1;
@@ -145,7 +133,7 @@ Eigen::Vector2d gravity_at(const PlanarArmParams& p, const LinkAngles& a) noexce
   return Eigen::Vector2d(mA * (gx * a.s1 - gy * a.c1) + g12, g12);
 }
 
-Eigen::Vector2d bias_at(const PlanarArmParams& p, const LinkAngles& a,
+EIGEN_ALWAYS_INLINE Eigen::Vector2d bias_at(const PlanarArmParams& p, const LinkAngles& a,
                         const Eigen::Vector2d& qdot) noexcept {
   return coriolis_at(p, a.s2, qdot) + gravity_at(p, a);
 }
@@ -193,8 +181,7 @@ void PlanarArm::kinematics(const ConstVec& q, ModelData& data) const noexcept {
   // One set of sines and cosines serves both x and J.
   planar_arm::Terms t;
   planar_arm::kinematics(p_, Eigen::Vector2d(q(0), q(1)), t);
-  data.x = t.x;
-  data.J = t.J;
+  detail::store_task_terms<2>(t.x, t.J, data);
 }
 
 void PlanarArm::jdot_qdot(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept {
@@ -249,8 +236,12 @@ void PlanarArm::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const 
   const double r1 = tau(0) - C(0);
   const double r2 = tau(1) - C(1);
   const double inv_det = 1.0 / (H(0, 0) * H(1, 1) - H(0, 1) * H(0, 1));
-  qddot(0) = (H(1, 1) * r1 - H(0, 1) * r2) * inv_det;
-  qddot(1) = (H(0, 0) * r2 - H(0, 1) * r1) * inv_det;
+  const double a1 = (H(1, 1) * r1 - H(0, 1) * r2) * inv_det;
+  const double a2 = (H(0, 0) * r2 - H(0, 1) * r1) * inv_det;
+  // One 2-wide store where the plant's RK4 reads qddot back 2 wide: two scalar stores could
+  // not be forwarded to that load (a stall on the step's chain, four times per period).
+  if (qddot.size() == 2) Eigen::Map<Eigen::Vector2d>(qddot.data()) = Eigen::Vector2d(a1, a2);
+  else qddot << a1, a2;
 }
 
 double PlanarArm::potential_energy(const ConstVec& q) const noexcept {

@@ -25,13 +25,15 @@ void ClosedFormRk4Plant::derivative(const Vec& y, const JointVec& qa, Vec& dydt)
 }
 
 template <int D>
-bool ClosedFormRk4Plant::advance_sized(Eigen::Ref<Eigen::VectorXd> y, double t, double h,
-                                       int substeps) noexcept {
+bool ClosedFormRk4Plant::advance_sized(Eigen::Ref<Eigen::VectorXd> y,
+                                       const Eigen::Ref<const Eigen::VectorXd>& q_applied,
+                                       double t, double h, int substeps) noexcept {
   using Vec = Eigen::Matrix<double, D, 1>;
   if constexpr (D == Eigen::Dynamic) {
     auto f = [this](double, const Vec& s, Vec& dsdt) noexcept {
       derivative<Eigen::Dynamic>(s, q_applied_, dsdt);
     };
+    q_applied_ = q_applied;
     y_ = y;
     for (int j = 0; j < substeps; ++j) rk4_step(f, t + j * h, h, y_, rk4_);
     y = y_;
@@ -40,12 +42,16 @@ bool ClosedFormRk4Plant::advance_sized(Eigen::Ref<Eigen::VectorXd> y, double t, 
     // The n = (D - 1) / 2 joint segments and Q_a at compile-time sizes, so a stage runs no
     // loop of run-time length.
     constexpr int N = (D - 1) / 2;
-    const Eigen::Matrix<double, N, 1> qa = q_applied_;
+    const Eigen::Matrix<double, N, 1> qa = Eigen::Map<const Eigen::Matrix<double, N, 1>>(q_applied.data());
     auto f = [this, &qa](double, const Vec& s, Vec& dsdt) noexcept { derivative<N>(s, qa, dsdt); };
-    Vec state = y;
+    // y through a fixed-size view: a run-time-sized copy would move the state in 4-wide
+    // packets while the stages write it 2 wide, and a wide load of narrow stores cannot be
+    // forwarded from the store buffer (a stall at the start and the end of every period).
+    Eigen::Map<Vec> y_fixed(y.data());
+    Vec state = y_fixed;
     BasicRk4Workspace<Vec> ws;
     for (int j = 0; j < substeps; ++j) rk4_step(f, t + j * h, h, state, ws);
-    y = state;
+    y_fixed = state;
     return state.allFinite();
   }
 }
@@ -58,12 +64,11 @@ bool ClosedFormRk4Plant::advance(Eigen::Ref<Eigen::VectorXd> y,
     y.setConstant(std::numeric_limits<double>::quiet_NaN());
     return false;
   }
-  q_applied_ = q_applied;
   const double h = dt / substeps;
   switch (n_) {
-    case 2: return advance_sized<5>(y, t, h, substeps);
-    case 3: return advance_sized<7>(y, t, h, substeps);
-    default: return advance_sized<Eigen::Dynamic>(y, t, h, substeps);
+    case 2: return advance_sized<5>(y, q_applied, t, h, substeps);
+    case 3: return advance_sized<7>(y, q_applied, t, h, substeps);
+    default: return advance_sized<Eigen::Dynamic>(y, q_applied, t, h, substeps);
   }
 }
 

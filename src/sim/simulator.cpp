@@ -146,7 +146,7 @@ Simulation::Simulation(const Model& model, const Trajectory& trajectory, Control
   controller_.reset();
 }
 
-bool Simulation::add_joint_terms() noexcept {
+bool Simulation::add_joint_terms(Eigen::Ref<Eigen::VectorXd> Q) noexcept {
   const JointTerms& jt = config_.joint_terms;
   // Without joint terms Q is the law's Ok output, finite by the law's own guard.
   if (!jt.gravity_compensation && !posture_) return true;
@@ -154,13 +154,13 @@ bool Simulation::add_joint_terms() noexcept {
     // G(q) = C(q, 0): the gravity load at the measured configuration.
     model_.dynamics(q_meas_, zeros_, gravity_);
     if (!gravity_.C.allFinite()) return false;
-    output_.Q += gravity_.C;
+    Q += gravity_.C;
   }
   if (posture_) {
     if (!posture_->compute(sense_.J, q_meas_, qdot_meas_)) return false;
-    output_.Q += posture_->term();
+    Q += posture_->term();
   }
-  return output_.Q.allFinite();
+  return Q.allFinite();
 }
 
 void Simulation::end(DivergenceReason why, double t) noexcept {
@@ -176,6 +176,18 @@ bool Simulation::step() noexcept { return (this->*step_fn_)(); }
 
 template <int N, int M>
 bool Simulation::step_sized() noexcept {
+  // At N = M = K the Controller holds the K x K law: fill its own input in place and read its
+  // output (no size checks, no copies in and out).
+  if constexpr (N != Eigen::Dynamic && N == M) {
+    if (auto* held = controller_.fixed<N>())
+      return step_through<N, M>(held->in, held->out, [held]() noexcept { return held->update(); });
+  }
+  return step_through<N, M>(input_, output_,
+                            [this]() noexcept { return controller_.update(input_, output_); });
+}
+
+template <int N, int M, typename In, typename Out, typename Update>
+bool Simulation::step_through(In& in, Out& out, Update update) noexcept {
   // Fixed-size views of the run-time-sized members: for the chapter's robots (N = M = 2 or 3)
   // every copy, product and loop below has compile-time length.
   using VecN = Eigen::Matrix<double, N, 1>;
@@ -223,29 +235,29 @@ bool Simulation::step_sized() noexcept {
   else model_.kinematics(q_meas_, sense_);
   if (!q_noise) x_true = x;
   trajectory_.evaluate(t, x_des_, xdot_des_, xddot_des_);
-  model_.task_error(x_des_, sense_.x, input_.e);
+  model_.task_error(x_des_, sense_.x, in.e);
   const Eigen::Map<const MatMN> J(sense_.J.data(), m, n);
-  Eigen::Map<VecM> edot(input_.edot.data(), m);
+  Eigen::Map<VecM> edot(in.edot.data(), m);
   edot = Eigen::Map<const VecM>(xdot_des_.data(), m);
   edot.noalias() -= J * qdot_meas;  // no temporary, also at run-time sizes
-  Eigen::Map<MatMN>(input_.J.data(), m, n) = J;
+  Eigen::Map<MatMN>(in.J.data(), m, n) = J;
   if (mb) {
-    input_.xddot_des = xddot_des_;
-    input_.H = sense_.H;
-    input_.C = sense_.C;
-    input_.jdot_qdot = sense_.jdot_qdot;
+    in.xddot_des = xddot_des_;
+    in.H = sense_.H;
+    in.C = sense_.C;
+    in.jdot_qdot = sense_.jdot_qdot;
   }
 
   // 3. The law, then the actuator.
-  const Status status = controller_.update(input_, output_);
+  const Status status = update();
   if (status != Status::Ok) {
     ++result_.law_faults;
-  } else if (!add_joint_terms()) {
+  } else if (!add_joint_terms(out.Q)) {
     // Non-finite joint-space terms: the safe command, as for a law fault.
-    output_.Q.setZero();
+    out.Q.setZero();
     ++result_.law_faults;
   }
-  const Eigen::Map<const VecN> Q(output_.Q.data(), n);
+  const Eigen::Map<const VecN> Q(out.Q.data(), n);
   Eigen::Map<VecN> q_applied(q_applied_.data(), n);
   const auto& dist = config_.disturbance;
   switch (dist.kind) {
@@ -267,7 +279,7 @@ bool Simulation::step_sized() noexcept {
   // 4. Log. Without q noise the true x is the measured one, so the true error is the law's e.
   Eigen::Map<VecM> e_true(e_true_.data(), m);
   if (q_noise) model_.task_error(x_des_, x_true_, e_true_);
-  else e_true = Eigen::Map<const VecM>(input_.e.data(), m);
+  else e_true = Eigen::Map<const VecM>(in.e.data(), m);
   SimLog& log = result_.log;
   log.t(k_) = t;
   put_column<N>(log.q, k_, q);
@@ -278,8 +290,8 @@ bool Simulation::step_sized() noexcept {
   put_column<M>(log.e, k_, e_true);
   put_column<N>(log.Q_cmd, k_, Q);
   put_column<N>(log.Q_applied, k_, q_applied);
-  put_column<M>(log.F, k_, output_.F);
-  put_column<M>(log.Kt, k_, output_.Kt);
+  put_column<M>(log.F, k_, out.F);
+  put_column<M>(log.Kt, k_, out.Kt);
   log.energy(k_) = y_(2 * n);
   log.status[static_cast<std::size_t>(k_)] = static_cast<std::uint8_t>(status);
   log.samples = k_ + 1;

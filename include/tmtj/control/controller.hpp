@@ -4,7 +4,8 @@
 /// scenario file drives when the law is chosen by name. It holds the law by value (no
 /// virtual dispatch, no heap per step) and gives every law the MB input, the superset: TJ,
 /// MTJ and TMTJ read only its task part (e, edot, J). For 2 and 3 joints it runs the
-/// compile-time-sized law behind the same run-time-sized Input and Output.
+/// compile-time-sized law behind the same run-time-sized Input and Output; a caller that
+/// knows the size at compile time can fill that law's own input in place (`fixed<K>()`).
 
 #include <optional>
 #include <type_traits>
@@ -58,6 +59,61 @@ class Controller {
   Status update(const Input& in, Output& out) noexcept {
     return std::visit([&](auto& held) noexcept { return held.update(in, out); }, impl_);
   }
+  /// The law with compile-time sizes K x K and its own fixed-size input and output.
+  /// `update(din, dout)` checks the run-time sizes, copies the input in (e, edot, J; MB also
+  /// xddot_des, H, C, Jdot qdot) and the output back. A caller that knows K at compile time
+  /// can instead fill `in` in place, call `update()` and read `out` (see `fixed<K>()`).
+  template <int K>
+  struct FixedHeld {
+    std::variant<TjLaw<K, K>, MtjLaw<K, K>, TmtjLaw<K, K>, MbLaw<K, K>> law;
+    MbInput<K, K> in{};    ///< the input update() reads; TJ, MTJ and TMTJ read e, edot, J
+    LawOutput<K, K> out{};  ///< the output update() writes
+
+    /// One control period on `in`, into `out`. noexcept, allocation-free.
+    Status update() noexcept {
+      return std::visit(
+          [&](auto& l) noexcept -> Status {
+            if constexpr (std::is_same_v<std::decay_t<decltype(l)>, MbLaw<K, K>>) return l.update(in, out);
+            else return l.update(static_cast<const TaskInput<K, K>&>(in), out);
+          },
+          law);
+    }
+
+    Status update(const Input& din, Output& dout) noexcept {
+      const bool mb = law.index() == 3;
+      if (din.e.size() != K || din.edot.size() != K || din.J.rows() != K || din.J.cols() != K ||
+          dout.Q.size() != K || dout.F.size() != K || dout.Kt.size() != K ||
+          (mb && (din.xddot_des.size() != K || din.H.rows() != K || din.H.cols() != K ||
+                  din.C.size() != K || din.jdot_qdot.size() != K))) {
+        dout.Q.setZero();
+        dout.F.setZero();
+        dout.Kt.setZero();
+        return Status::SizeMismatch;
+      }
+      in.e = din.e;
+      in.edot = din.edot;
+      in.J = din.J;
+      if (mb) {
+        in.xddot_des = din.xddot_des;
+        in.H = din.H;
+        in.C = din.C;
+        in.jdot_qdot = din.jdot_qdot;
+      }
+      const Status s = update();
+      dout.Q = out.Q;
+      dout.F = out.F;
+      dout.Kt = out.Kt;
+      return s;
+    }
+  };
+
+  /// The held law with compile-time sizes K x K (N = M = K = 2 or 3), or nullptr. Filling
+  /// its `in` in place and calling its `update()` skips the run-time size checks and the
+  /// copies of update(in, out): the Simulation's step does so for the chapter's robots.
+  template <int K>
+  FixedHeld<K>* fixed() noexcept {
+    return std::get_if<FixedHeld<K>>(&impl_);
+  }
   /// f(law) on the held law, whichever its sizes.
   template <typename F>
   decltype(auto) visit_law(F&& f) const {
@@ -108,48 +164,6 @@ class Controller {
             else return l.update(static_cast<const TaskInput<>&>(in), out);
           },
           law);
-    }
-  };
-
-  /// The law with compile-time sizes K x K and its own fixed-size input and output: the step
-  /// checks the run-time sizes, copies the input in (e, edot, J; MB also xddot_des, H, C,
-  /// Jdot qdot) and the output back.
-  template <int K>
-  struct FixedHeld {
-    std::variant<TjLaw<K, K>, MtjLaw<K, K>, TmtjLaw<K, K>, MbLaw<K, K>> law;
-    MbInput<K, K> in{};
-    LawOutput<K, K> out{};
-
-    Status update(const Input& din, Output& dout) noexcept {
-      const bool mb = law.index() == 3;
-      if (din.e.size() != K || din.edot.size() != K || din.J.rows() != K || din.J.cols() != K ||
-          dout.Q.size() != K || dout.F.size() != K || dout.Kt.size() != K ||
-          (mb && (din.xddot_des.size() != K || din.H.rows() != K || din.H.cols() != K ||
-                  din.C.size() != K || din.jdot_qdot.size() != K))) {
-        dout.Q.setZero();
-        dout.F.setZero();
-        dout.Kt.setZero();
-        return Status::SizeMismatch;
-      }
-      in.e = din.e;
-      in.edot = din.edot;
-      in.J = din.J;
-      if (mb) {
-        in.xddot_des = din.xddot_des;
-        in.H = din.H;
-        in.C = din.C;
-        in.jdot_qdot = din.jdot_qdot;
-      }
-      const Status s = std::visit(
-          [&](auto& l) noexcept -> Status {
-            if constexpr (std::is_same_v<std::decay_t<decltype(l)>, MbLaw<K, K>>) return l.update(in, out);
-            else return l.update(static_cast<const TaskInput<K, K>&>(in), out);
-          },
-          law);
-      dout.Q = out.Q;
-      dout.F = out.F;
-      dout.Kt = out.Kt;
-      return s;
     }
   };
 

@@ -85,25 +85,18 @@ class TmtjLaw {
     const Status s = detail::check_task_input(in, out, n_, gains_.size());
     if (s != Status::Ok) return detail::safe_output(out, s);
     gains_.apply(in.e, in.edot, out.F);  // u, kept in F until the memory term is added
-    // a_i = |u_i / (r F_prev_i)|, then k_i = exp(-a_i^s); k_i = 0 where F_prev_i = 0.
-    ratio_to_s(out.F);
-    detail::array_exp(-work_.array(), work_);
-    // Eigen 3.4 does not vectorise select() (nor an exp inside one), so the select runs only
-    // in the rare step with a zero in F_prev (the first, and after reset()); it discards the
-    // inf or NaN the division gave there.
-    if ((f_prev_.array() == Scalar(0)).any()) work_.array() = (f_prev_.array() == Scalar(0)).select(Scalar(0), work_.array());
-    if (params_.filter) {
-      filter_.output(work_, filtered_);  // the filter advances once the step is accepted
-      out.Kt.array() = filtered_.array().max(Scalar(0)).min(Scalar(1));
+    if constexpr (M == Dynamic) {
+      return finish(in, out, work_, filtered_, out.Kt);
     } else {
-      out.Kt = work_;
+      // At a compile-time size the scratch is local, so the chain from this step's F_prev to
+      // its F (division, exp, filter, clip, memory term) stays in registers: the members
+      // would send it through memory three times, each a store-to-load round trip.
+      // (y is read only where the filter wrote it; zeroed so that no path reads it unset.)
+      typename Shapes::TaskVector k, kt, y = Shapes::TaskVector::Zero();
+      const Status r = finish(in, out, k, y, kt);
+      out.Kt = kt;
+      return r;
     }
-    out.F.array() += out.Kt.array() * f_prev_.array();
-    if (!detail::write_transpose_command(in.J, out))
-      return detail::safe_output(out, Status::NonFiniteOutput);
-    if (params_.filter) filter_.advance(work_, filtered_);
-    f_prev_ = out.F;
-    return Status::Ok;
   }
 
   /// Forgets the stored command and the filter state: the next step is a TJ step.
@@ -124,6 +117,34 @@ class TmtjLaw {
  private:
   enum class Power { one, three_halves, three_halves_regrouped, two, general };
 
+  // The step from u (in out.F) on: k (M x 1) the switching gains, y (M x 1) the unclipped
+  // filter output, kt (M x 1) the gains applied. kt may be out.Kt; the caller copies it there
+  // otherwise.
+  template <typename K, typename Y, typename KT>
+  EIGEN_ALWAYS_INLINE Status finish(const Input& in, Output& out, K& k, Y& y, KT& kt) noexcept {
+    // a_i = |u_i / (r F_prev_i)|, then k_i = exp(-a_i^s); k_i = 0 where F_prev_i = 0.
+    ratio_to_s(out.F, k);
+    detail::array_exp(-k.array(), k);
+    // Eigen 3.4 does not vectorise select() (nor an exp inside one), so the select runs only
+    // in the rare step with a zero in F_prev (the first, and after reset()); it discards the
+    // inf or NaN the division gave there.
+    if ((f_prev_.array() == Scalar(0)).any()) k.array() = (f_prev_.array() == Scalar(0)).select(Scalar(0), k.array());
+    if (params_.filter) {
+      filter_.output(k, y);  // the filter advances once the step is accepted
+      kt.array() = y.array().max(Scalar(0)).min(Scalar(1));
+    } else {
+      kt = k;
+    }
+    out.F.array() += kt.array() * f_prev_.array();
+    if (!detail::write_transpose_command(in.J, out)) {
+      kt.setZero();
+      return detail::safe_output(out, Status::NonFiniteOutput);
+    }
+    if (params_.filter) filter_.advance(k, y);
+    f_prev_ = out.F;
+    return Status::Ok;
+  }
+
   // work = a^s, a = |u / (r F_prev)|, with an exact cheaper form for the common exponents
   // (no pow for s = 1.5).
   //
@@ -140,25 +161,25 @@ class TmtjLaw {
   // not the amount of work, bounds the step: faster at 2 axes, slower at 3 and 7 in quick
   // runs of bench/ law/tmtj/fixed/<N>, hence kRegroupMaxAxes. A run-time size takes the
   // same form as the fixed size of the same M, so both give the same bits.
-  template <typename U>
-  void ratio_to_s(const Eigen::MatrixBase<U>& u) noexcept {
+  template <typename U, typename W>
+  EIGEN_ALWAYS_INLINE void ratio_to_s(const Eigen::MatrixBase<U>& u, W& work) noexcept {
     if (power_ == Power::three_halves_regrouped) {
       // 2^-511 <= |F_prev| <= 2^511 (comparisons only): F_prev^2 in [2^-1022, 2^1022].
       const Scalar lo(0x1p-511), hi(0x1p511), neg_lo(-0x1p-511), neg_hi(-0x1p511);
       const auto f = f_prev_.array();
       if ((((f >= lo) && (f <= hi)) || ((f <= neg_lo) && (f >= neg_hi))).all()) {
-        work_.array() = u.array().abs() * inv_r_;  // c
-        work_.array() = (work_.array() * work_.array().sqrt() / f.square()) * f.abs().sqrt();
+        work.array() = u.array().abs() * inv_r_;  // c
+        work.array() = (work.array() * work.array().sqrt() / f.square()) * f.abs().sqrt();
         return;
       }
     }
-    work_.array() = (u.array() * inv_r_ / f_prev_.array()).abs();
+    work.array() = (u.array() * inv_r_ / f_prev_.array()).abs();
     switch (power_) {
       case Power::one: break;
       case Power::three_halves:
-      case Power::three_halves_regrouped: work_.array() *= work_.array().sqrt(); break;
-      case Power::two: work_.array() = work_.array().square(); break;
-      case Power::general: work_.array() = work_.array().pow(Scalar(params_.s)); break;
+      case Power::three_halves_regrouped: work.array() *= work.array().sqrt(); break;
+      case Power::two: work.array() = work.array().square(); break;
+      case Power::general: work.array() = work.array().pow(Scalar(params_.s)); break;
     }
   }
 

@@ -40,6 +40,23 @@ struct ModelData {
   std::unique_ptr<ModelScratch> scratch;  ///< backend scratch, or null
 };
 
+namespace detail {
+/// data.x = x ((K x 1)) and data.J = J ((K x K)) through fixed-size views where data has those
+/// sizes (make_data()), else by resizing copies. A caller reads them back as packets, which
+/// element-wise stores of a run-time-sized copy could not forward from the store buffer.
+template <int K>
+void store_task_terms(const Eigen::Matrix<double, K, 1>& x, const Eigen::Matrix<double, K, K>& J,
+                      ModelData& data) noexcept {
+  if (data.x.size() == K && data.J.rows() == K && data.J.cols() == K) {
+    Eigen::Map<Eigen::Matrix<double, K, 1>>(data.x.data()) = x;
+    Eigen::Map<Eigen::Matrix<double, K, K>>(data.J.data()) = J;
+  } else {
+    data.x = x;
+    data.J = J;
+  }
+}
+}  // namespace detail
+
 /// Abstract robot model. Implementations: `PlanarArm`, `MobileArm`.
 class Model {
  public:
@@ -96,7 +113,17 @@ class Model {
   /// R_des R^T in the rx, ry, rz block (see mujoco_model.hpp). noexcept, allocation-free.
   virtual void task_error(const ConstVec& x_des, const ConstVec& x,
                           Eigen::Ref<Eigen::VectorXd> e) const noexcept {
-    e = x_des - x;
+    // At the chapter's sizes through fixed-size views: a law reads e back as packets, which
+    // a run-time-sized (element-wise) store could not forward. The same subtractions.
+    const auto fixed = [&]<int K>() {
+      Eigen::Map<Eigen::Matrix<double, K, 1>>(e.data()) =
+          Eigen::Map<const Eigen::Matrix<double, K, 1>>(x_des.data()) -
+          Eigen::Map<const Eigen::Matrix<double, K, 1>>(x.data());
+    };
+    const bool same_size = x_des.size() == e.size() && x.size() == e.size();
+    if (same_size && e.size() == 2) fixed.template operator()<2>();
+    else if (same_size && e.size() == 3) fixed.template operator()<3>();
+    else e = x_des - x;
   }
 
   /// Kinetic energy 0.5 qdot^T H(q) qdot in J; uses (and overwrites) data.H and data.C.

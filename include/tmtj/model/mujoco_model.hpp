@@ -146,6 +146,9 @@ class MujocoModel final : public Model {
   void kinematics(const ConstVec& q, ModelData& data) const noexcept override;
   void jdot_qdot(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept override;
   void dynamics(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept override;
+  /// The three calls above in one pass: mj_kinematics and mj_comPos run once (three times
+  /// in the separate calls), mj_comVel once (twice). The same bits (test_mujoco).
+  void all_terms(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept override;
   /// V(q) = -sum_b m_b g . p_b over the bodies' centres of mass (MuJoCo's mj_energyPos without
   /// springs). This overload has no `ModelData`, so it uses one internal mjData behind a mutex:
   /// threads calling it serialize. Prefer the overload with `data` in parallel code.
@@ -189,6 +192,14 @@ class MujocoModel final : public Model {
   const double* ee_pos(const mjData_* d) const noexcept;
   const double* ee_mat(const mjData_* d) const noexcept;
   static void fill_nan(ModelData& data) noexcept;
+  /// Writes q and qdot into data's mjData and runs mj_kinematics, mj_comPos, mj_comVel; its
+  /// scratch, or null (data's fields NaN) for foreign data or wrong sizes.
+  MujocoScratch* set_state(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept;
+  /// The steps of kinematics(), jdot_qdot() and dynamics() after the state is set: x and J
+  /// (after set_position); Jdot qdot, and H and C (after set_state).
+  void write_task(MujocoScratch& s, const ConstVec& q, ModelData& data) const noexcept;
+  void write_bias_acceleration(mjData_* d, ModelData& data) const noexcept;
+  void write_dynamics(mjData_* d, ModelData& data) const noexcept;
 
   mjModel_* m_ = nullptr;
   std::filesystem::path file_;

@@ -61,8 +61,19 @@ Eigen::Vector2d jdot_qdot(const PlanarArmParams& p, const Eigen::Vector2d& q,
                           const Eigen::Vector2d& qdot) noexcept;
 /// (2 x 2) joint-space inertia H(q), kg m^2.
 Eigen::Matrix2d inertia(const PlanarArmParams& p, const Eigen::Vector2d& q) noexcept;
-/// (2 x 2) H from c2 = cos q2 alone (H depends on q only through it), kg m^2.
-Eigen::Matrix2d inertia_from_cos(const PlanarArmParams& p, double c2) noexcept;
+/// (2 x 2) H from c2 = cos q2 alone (H depends on q only through it), kg m^2. Inline: the
+/// plant's RK4 stages call it, and a call returns H through memory.
+inline Eigen::Matrix2d inertia_from_cos(const PlanarArmParams& p, double c2) noexcept {
+  // H22 = I2 + m2 lc2^2 (link 2 about joint 2); the elbow term m2 l1 lc2 c2 couples the links.
+  const double h22 = p.I2 + p.m2 * p.lc2 * p.lc2;
+  const double e = p.m2 * p.l1 * p.lc2 * c2;
+  const double h11 = p.I1 + p.m1 * p.lc1 * p.lc1 + p.m2 * p.l1 * p.l1 + h22 + 2.0 * e;
+  const double h12 = h22 + e;
+  Eigen::Matrix2d H;
+  H << h11, h12,
+       h12, h22;
+  return H;
+}
 /// (2 x 1) C(q, qdot): Coriolis, centripetal and gravity torques, N m.
 Eigen::Vector2d bias(const PlanarArmParams& p, const Eigen::Vector2d& q,
                      const Eigen::Vector2d& qdot) noexcept;

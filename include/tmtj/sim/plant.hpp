@@ -60,14 +60,15 @@ class ClosedFormRk4Plant final : public Plant {
 
   /// advance() with a state of compile-time size D = 2n + 1 (or Dynamic).
   template <int D>
-  bool advance_sized(Eigen::Ref<Eigen::VectorXd> y, double t, double h, int substeps) noexcept;
+  bool advance_sized(Eigen::Ref<Eigen::VectorXd> y, const Eigen::Ref<const Eigen::VectorXd>& q_applied,
+                     double t, double h, int substeps) noexcept;
 
   const Model& model_;
   Eigen::Index n_;
   ModelData data_;              // model terms inside the RK4 stages
   Rk4Workspace rk4_;            // stages of the run-time-sized path (n > 3)
   Eigen::VectorXd y_;           // (2n + 1) working copy of the state (n > 3)
-  Eigen::VectorXd q_applied_;   // (n) Q_a held over the period
+  Eigen::VectorXd q_applied_;   // (n) Q_a held over the period (n > 3)
 };
 
 }  // namespace tmtj

@@ -27,8 +27,9 @@
 ///
 /// `Simulation` allocates everything at construction; `step()` never allocates. For the
 /// chapter's robots (n = m = 2 or 3) the step runs with compile-time vector sizes over the same
-/// run-time-sized storage (chosen once at construction); other sizes take the same code with
-/// run-time sizes.
+/// run-time-sized storage (chosen once at construction), and fills the Controller's own
+/// fixed-size law input in place (Controller::fixed<K>()); other sizes take the same code with
+/// run-time sizes and the Controller's run-time-sized Input and Output.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -124,10 +125,14 @@ class Simulation {
   /// run-time sizes (Eigen::Dynamic); chosen once, at construction, by `choose_step`.
   template <int N, int M>
   bool step_sized() noexcept;
+  /// The step's body on the law's input and output: the Controller's fixed-size K x K pair
+  /// or the run-time-sized input_ and output_. `update()` runs the law on them.
+  template <int N, int M, typename In, typename Out, typename Update>
+  bool step_through(In& in, Out& out, Update update) noexcept;
   static StepFn choose_step(Eigen::Index n, Eigen::Index m) noexcept;
-  /// Adds the joint-space terms to output_.Q, if any are configured; false if they were not
-  /// finite.
-  bool add_joint_terms() noexcept;
+  /// Adds the joint-space terms to the law's command Q (n x 1), if any are configured; false
+  /// if they were not finite.
+  bool add_joint_terms(Eigen::Ref<Eigen::VectorXd> Q) noexcept;
   void end(DivergenceReason why, double t) noexcept;
 
   const Model& model_;
