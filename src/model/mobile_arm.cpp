@@ -222,8 +222,7 @@ void MobileArm::all_terms(const ConstVec& q, const ConstVec& qdot, ModelData& da
   mobile_arm::Terms t;
   mobile_arm::all_terms(p_, Eigen::Vector3d(q(0), q(1), q(2)),
                         Eigen::Vector3d(qdot(0), qdot(1), qdot(2)), t);
-  data.x = t.x;
-  data.J = t.J;
+  detail::store_task_terms<3>(t.x, t.J, data);
   data.jdot_qdot = t.jdot_qdot;
   data.H = t.H;
   data.C = t.C;

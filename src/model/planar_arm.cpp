@@ -200,8 +200,7 @@ void PlanarArm::all_terms(const ConstVec& q, const ConstVec& qdot, ModelData& da
   // kinematics(), jdot_qdot() and dynamics() on one set of sines and cosines.
   planar_arm::Terms t;
   planar_arm::all_terms(p_, Eigen::Vector2d(q(0), q(1)), Eigen::Vector2d(qdot(0), qdot(1)), t);
-  data.x = t.x;
-  data.J = t.J;
+  detail::store_task_terms<2>(t.x, t.J, data);
   data.jdot_qdot = t.jdot_qdot;
   data.H = t.H;
   data.C = t.C;
@@ -240,8 +239,7 @@ void PlanarArm::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const 
   const double a2 = (H(0, 0) * r2 - H(0, 1) * r1) * inv_det;
   // One 2-wide store where the plant's RK4 reads qddot back 2 wide: two scalar stores could
   // not be forwarded to that load (a stall on the step's chain, four times per period).
-  if (qddot.size() == 2) Eigen::Map<Eigen::Vector2d>(qddot.data()) = Eigen::Vector2d(a1, a2);
-  else qddot << a1, a2;
+  qddot.head<2>() = Eigen::Vector2d(a1, a2);
 }
 
 double PlanarArm::potential_energy(const ConstVec& q) const noexcept {

@@ -113,16 +113,11 @@ class Model {
   /// R_des R^T in the rx, ry, rz block (see mujoco_model.hpp). noexcept, allocation-free.
   virtual void task_error(const ConstVec& x_des, const ConstVec& x,
                           Eigen::Ref<Eigen::VectorXd> e) const noexcept {
-    // At the chapter's sizes through fixed-size views: a law reads e back as packets, which
+    // At the chapter's sizes through fixed-size blocks: a law reads e back as packets, which
     // a run-time-sized (element-wise) store could not forward. The same subtractions.
-    const auto fixed = [&]<int K>() {
-      Eigen::Map<Eigen::Matrix<double, K, 1>>(e.data()) =
-          Eigen::Map<const Eigen::Matrix<double, K, 1>>(x_des.data()) -
-          Eigen::Map<const Eigen::Matrix<double, K, 1>>(x.data());
-    };
     const bool same_size = x_des.size() == e.size() && x.size() == e.size();
-    if (same_size && e.size() == 2) fixed.template operator()<2>();
-    else if (same_size && e.size() == 3) fixed.template operator()<3>();
+    if (same_size && e.size() == 2) e.head<2>() = x_des.head<2>() - x.head<2>();
+    else if (same_size && e.size() == 3) e.head<3>() = x_des.head<3>() - x.head<3>();
     else e = x_des - x;
   }
 
