@@ -907,7 +907,7 @@ void random_steps_keep_invariants(const Law& proto, std::uint64_t seed) {
 TEST(TmtjLaw, RegroupedPowerMatchesTheDirectFormAcrossTheRangeOfFPrev) {
   // At two axes s = 1.5 is computed as (c^1.5 / F_prev^2) sqrt|F_prev| while 2^-511 <=
   // |F_prev| <= 2^511, and directly as |u / (r F_prev)|^1.5 outside (tmtj.hpp's
-  // ratio_to_s). Unfiltered, with J = I and Kd = 0, the first step stores F_prev = Kp e1; the
+  // neg_ratio_to_s). Unfiltered, with J = I and Kd = 0, the first step stores F_prev = Kp e1; the
   // second step's Kt is compared with exp(-|u2 / (r F_prev)|^1.5) by std::pow, for F_prev
   // inside, at and beyond both edges, of either sign, and with a zero u2.
   static_assert(TmtjLaw<2, 2>::kRegroupMaxAxes >= 2);

@@ -135,7 +135,7 @@ TEST(LawCounts, ClosedFormsBesideTheChapter) {
     EXPECT_EQ(law(CountedLaw::mtj, GainPath::diagonal).mul, N * N + 5 * N);
     EXPECT_EQ(law(CountedLaw::mtj, GainPath::diagonal).add, N * N + 2 * N);
     // TMTJ: N^2 + 10N / N^2 + 5N, N div, N exp, N sqrt, no pow (s = 1.5); at N <= 2 the
-    // regrouped a^1.5 (tmtj.hpp's ratio_to_s) adds 2N mul, N sqrt and N abs.
+    // regrouped a^1.5 (tmtj.hpp's neg_ratio_to_s) adds 2N mul, N sqrt and N abs.
     const OpCounts t = law(CountedLaw::tmtj, GainPath::diagonal);
     const std::int64_t regrouped = N <= 2 ? N : 0;
     EXPECT_EQ(t.mul, N * N + 10 * N + 2 * regrouped);

@@ -19,6 +19,7 @@
 #include <numbers>
 #include <string_view>
 
+#include "tmtj/control/packet_split.hpp"
 #include "tmtj/control/param_check.hpp"
 
 namespace tmtj {
@@ -80,14 +81,14 @@ class ButterworthLowpass2 {
   /// the step (TMTJ on a non-finite command) computes y first and advances only on success.
   template <typename X, typename Y>
   void output(const Eigen::MatrixBase<X>& x, Eigen::MatrixBase<Y>& y) const noexcept {
-    y.array() = Scalar(c_.b0) * x.array() + state_.z1.array();
+    detail::assign_split(y, Scalar(c_.b0) * x.array() + state_.z1.array());
   }
 
   /// The second half of step(): advances the state with the x and y of output(x, y).
   template <typename X, typename Y>
   void advance(const Eigen::MatrixBase<X>& x, const Eigen::MatrixBase<Y>& y) noexcept {
-    state_.z1.array() = Scalar(c_.b1) * x.array() - Scalar(c_.a1) * y.array() + state_.z2.array();
-    state_.z2.array() = Scalar(c_.b2) * x.array() - Scalar(c_.a2) * y.array();
+    detail::assign_split(state_.z1, Scalar(c_.b1) * x.array() - Scalar(c_.a1) * y.array() + state_.z2.array());
+    detail::assign_split(state_.z2, Scalar(c_.b2) * x.array() - Scalar(c_.a2) * y.array());
   }
 
   void reset() noexcept {

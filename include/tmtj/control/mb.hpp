@@ -69,7 +69,7 @@ class MbLaw {
   }
 
   /// One control period. noexcept, allocation-free.
-  Status update(const Input& in, Output& out) noexcept {
+  TMTJ_FLATTEN Status update(const Input& in, Output& out) noexcept {
     const Eigen::Index n = n_;
     Status s = detail::check_task_input(in, out, n, n);
     if (s == Status::Ok) s = check_model_terms(in);

@@ -19,6 +19,7 @@
 
 #include "tmtj/control/array_exp.hpp"
 #include "tmtj/control/law_io.hpp"
+#include "tmtj/control/packet_split.hpp"
 #include "tmtj/control/status.hpp"
 #include "tmtj/control/step_guard.hpp"
 #include "tmtj/control/task_gains.hpp"
@@ -59,7 +60,7 @@ class MtjLaw {
   }
 
   /// One control period. noexcept, allocation-free.
-  Status update(const Input& in, Output& out) noexcept {
+  TMTJ_FLATTEN Status update(const Input& in, Output& out) noexcept {
     const Status s = detail::check_task_input(in, out, n_, gains_.size());
     if (s != Status::Ok) return detail::safe_output(out, s);
     // Switching gain (eq 11.11), then F = Kp e + Kd edot + Kt F_prev (eqs 11.9, 11.10).
@@ -67,10 +68,10 @@ class MtjLaw {
                         in.edot.array().abs() * inv_edot_max_.array()),
                       out.Kt);
     gains_.apply(in.e, in.edot, out.F);
-    out.F.array() += out.Kt.array() * f_prev_.array();
+    detail::assign_split(out.F, out.F.array() + out.Kt.array() * f_prev_.array());
     if (!detail::write_transpose_command(in.J, out))
       return detail::safe_output(out, Status::NonFiniteOutput);
-    f_prev_ = out.F;
+    detail::assign_split(f_prev_, out.F.array());
     return Status::Ok;
   }
 

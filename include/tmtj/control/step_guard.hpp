@@ -5,6 +5,7 @@
 /// defined safe output (Q = 0, F = 0, Kt = 0) whenever either fails. noexcept, no allocation.
 
 #include "tmtj/control/law_io.hpp"
+#include "tmtj/control/packet_split.hpp"
 #include "tmtj/control/status.hpp"
 
 namespace tmtj::detail {
@@ -18,9 +19,17 @@ namespace tmtj::detail {
 /// vector load of them would wait for those stores (a failed store-to-load forwarding costs
 /// more than the scalar checks for the law's few outputs).
 template <typename Derived>
-bool all_finite(const Eigen::DenseBase<Derived>& x) noexcept {
+EIGEN_ALWAYS_INLINE bool all_finite(const Eigen::DenseBase<Derived>& x) noexcept {
   using Scalar = typename Derived::Scalar;
-  return (x.derived().array() - x.derived().array()).sum() == Scalar(0);
+  constexpr int head = packet_split<Derived>();
+  if constexpr (head > 0) {
+    constexpr int size = Derived::SizeAtCompileTime;
+    const Eigen::Map<const Eigen::Array<Scalar, head, 1>> h(x.derived().data());
+    const Eigen::Map<const Eigen::Array<Scalar, size - head, 1>> t(x.derived().data() + head);
+    return (h - h).sum() + (t - t).sum() == Scalar(0);
+  } else {
+    return (x.derived().array() - x.derived().array()).sum() == Scalar(0);
+  }
 }
 
 /// Whether the output's fields have the law's sizes (always true for fixed sizes).
@@ -31,7 +40,7 @@ bool output_sized(const LawOutput<N, M, S>& out, Eigen::Index n, Eigen::Index m)
 
 /// Shapes and finiteness of the task input.
 template <int N, int M, typename S>
-Status check_task_input(const TaskInput<N, M, S>& in, const LawOutput<N, M, S>& out,
+EIGEN_ALWAYS_INLINE Status check_task_input(const TaskInput<N, M, S>& in, const LawOutput<N, M, S>& out,
                         Eigen::Index n, Eigen::Index m) noexcept {
   if constexpr (N == Eigen::Dynamic || M == Eigen::Dynamic) {
     if (in.e.size() != m || in.edot.size() != m || in.J.rows() != m || in.J.cols() != n ||
@@ -66,7 +75,7 @@ bool output_finite(const LawOutput<N, M, S>& out) noexcept {
 /// (a store-to-load forwarding stall: about half of a TJ N = 2 step). For the laws' sizes the
 /// column dots are also faster than Eigen's general matrix-vector kernel at run-time sizes.
 template <int N, int M, typename S, typename JacobianT>
-bool write_transpose_command(const Eigen::MatrixBase<JacobianT>& J, LawOutput<N, M, S>& out) noexcept {
+EIGEN_ALWAYS_INLINE bool write_transpose_command(const Eigen::MatrixBase<JacobianT>& J, LawOutput<N, M, S>& out) noexcept {
   const Eigen::Index n = J.cols();
   S q = J.col(0).dot(out.F);
   out.Q(0) = q;

@@ -8,6 +8,7 @@
 
 #include <string_view>
 
+#include "tmtj/control/packet_split.hpp"
 #include "tmtj/control/param_check.hpp"
 #include "tmtj/control/types.hpp"
 
@@ -46,7 +47,7 @@ class TaskGains {
   void apply(const Eigen::MatrixBase<E>& e, const Eigen::MatrixBase<Ed>& edot,
              Eigen::MatrixBase<U>& u) const noexcept {
     if (diagonal_) {
-      u.array() = kp_diag_.array() * e.array() + kd_diag_.array() * edot.array();
+      detail::assign_split(u, kp_diag_.array() * e.array() + kd_diag_.array() * edot.array());
     } else {
       u.noalias() = kp_ * e;
       u.noalias() += kd_ * edot;

@@ -40,7 +40,7 @@ class TjLaw {
   }
 
   /// Q = J^T (Kp e + Kd edot). noexcept, allocation-free.
-  Status update(const Input& in, Output& out) noexcept {
+  TMTJ_FLATTEN Status update(const Input& in, Output& out) noexcept {
     const Status s = detail::check_task_input(in, out, n_, gains_.size());
     if (s != Status::Ok) return detail::safe_output(out, s);
     gains_.apply(in.e, in.edot, out.F);

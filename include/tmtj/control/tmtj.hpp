@@ -28,6 +28,7 @@
 #include "tmtj/control/array_exp.hpp"
 #include "tmtj/control/butterworth.hpp"
 #include "tmtj/control/law_io.hpp"
+#include "tmtj/control/packet_split.hpp"
 #include "tmtj/control/status.hpp"
 #include "tmtj/control/step_guard.hpp"
 #include "tmtj/control/task_gains.hpp"
@@ -41,7 +42,7 @@ class TmtjLaw {
   using Input = TaskInput<N, M, Scalar>;
   using Output = LawOutput<N, M, Scalar>;
   static constexpr std::string_view kName = "tmtj";
-  /// Up to this many task axes s = 1.5 takes the regrouped form of a^s (see ratio_to_s).
+  /// Up to this many task axes s = 1.5 takes the regrouped form of a^s (see neg_ratio_to_s).
   static constexpr Eigen::Index kRegroupMaxAxes = 2;
 
   struct Params {
@@ -81,7 +82,7 @@ class TmtjLaw {
   }
 
   /// One control period. noexcept, allocation-free.
-  Status update(const Input& in, Output& out) noexcept {
+  TMTJ_FLATTEN Status update(const Input& in, Output& out) noexcept {
     const Status s = detail::check_task_input(in, out, n_, gains_.size());
     if (s != Status::Ok) return detail::safe_output(out, s);
     gains_.apply(in.e, in.edot, out.F);  // u, kept in F until the memory term is added
@@ -94,7 +95,7 @@ class TmtjLaw {
       // (y is read only where the filter wrote it; zeroed so that no path reads it unset.)
       typename Shapes::TaskVector k, kt, y = Shapes::TaskVector::Zero();
       const Status r = finish(in, out, k, y, kt);
-      out.Kt = kt;
+      detail::assign_split(out.Kt, kt.array());
       return r;
     }
   }
@@ -123,30 +124,33 @@ class TmtjLaw {
   template <typename K, typename Y, typename KT>
   EIGEN_ALWAYS_INLINE Status finish(const Input& in, Output& out, K& k, Y& y, KT& kt) noexcept {
     // a_i = |u_i / (r F_prev_i)|, then k_i = exp(-a_i^s); k_i = 0 where F_prev_i = 0.
-    ratio_to_s(out.F, k);
-    detail::array_exp(-k.array(), k);
+    const bool no_zero = neg_ratio_to_s(out.F, k);
+    detail::array_exp(k.array(), k);
     // Eigen 3.4 does not vectorise select() (nor an exp inside one), so the select runs only
     // in the rare step with a zero in F_prev (the first, and after reset()); it discards the
     // inf or NaN the division gave there.
-    if ((f_prev_.array() == Scalar(0)).any()) k.array() = (f_prev_.array() == Scalar(0)).select(Scalar(0), k.array());
+    if (!no_zero && (f_prev_.array() == Scalar(0)).any())
+      k.array() = (f_prev_.array() == Scalar(0)).select(Scalar(0), k.array());
     if (params_.filter) {
       filter_.output(k, y);  // the filter advances once the step is accepted
-      kt.array() = y.array().max(Scalar(0)).min(Scalar(1));
+      detail::assign_split(kt, y.array().max(Scalar(0)).min(Scalar(1)));
     } else {
-      kt = k;
+      detail::assign_split(kt, k.array());
     }
-    out.F.array() += kt.array() * f_prev_.array();
+    detail::assign_split(out.F, out.F.array() + kt.array() * f_prev_.array());
     if (!detail::write_transpose_command(in.J, out)) {
       kt.setZero();
       return detail::safe_output(out, Status::NonFiniteOutput);
     }
     if (params_.filter) filter_.advance(k, y);
-    f_prev_ = out.F;
+    detail::assign_split(f_prev_, out.F.array());
     return Status::Ok;
   }
 
-  // work = a^s, a = |u / (r F_prev)|, with an exact cheaper form for the common exponents
-  // (no pow for s = 1.5).
+  // work = -a^s, a = |u / (r F_prev)|, with an exact cheaper form for the common exponents
+  // (no pow for s = 1.5); the sign is taken where it runs beside other work, not after the
+  // last operation (-x / y z is -(x / y z) to the bit). Returns true when F_prev is known to
+  // hold no zero (the regrouped form's range check passed), so the caller skips its own check.
   //
   // s = 1.5 is regrouped so that the step's chain through F_prev (each step's k needs the
   // last step's F: bench/ law_x2 shows the step bound by it) holds a division and a multiply
@@ -162,25 +166,26 @@ class TmtjLaw {
   // runs of bench/ law/tmtj/fixed/<N>, hence kRegroupMaxAxes. A run-time size takes the
   // same form as the fixed size of the same M, so both give the same bits.
   template <typename U, typename W>
-  EIGEN_ALWAYS_INLINE void ratio_to_s(const Eigen::MatrixBase<U>& u, W& work) noexcept {
+  EIGEN_ALWAYS_INLINE bool neg_ratio_to_s(const Eigen::MatrixBase<U>& u, W& work) noexcept {
     if (power_ == Power::three_halves_regrouped) {
       // 2^-511 <= |F_prev| <= 2^511 (comparisons only): F_prev^2 in [2^-1022, 2^1022].
       const Scalar lo(0x1p-511), hi(0x1p511), neg_lo(-0x1p-511), neg_hi(-0x1p511);
       const auto f = f_prev_.array();
       if ((((f >= lo) && (f <= hi)) || ((f <= neg_lo) && (f >= neg_hi))).all()) {
-        work.array() = u.array().abs() * inv_r_;  // c
-        work.array() = (work.array() * work.array().sqrt() / f.square()) * f.abs().sqrt();
-        return;
+        detail::assign_split(work, u.array().abs() * inv_r_);  // c
+        detail::assign_split(work, (-(work.array() * work.array().sqrt()) / f.square()) * f.abs().sqrt());
+        return true;
       }
     }
-    work.array() = (u.array() * inv_r_ / f_prev_.array()).abs();
+    detail::assign_split(work, (u.array() * inv_r_ / f_prev_.array()).abs());
     switch (power_) {
-      case Power::one: break;
+      case Power::one: detail::assign_split(work, -work.array()); break;
       case Power::three_halves:
-      case Power::three_halves_regrouped: work.array() *= work.array().sqrt(); break;
-      case Power::two: work.array() = work.array().square(); break;
-      case Power::general: work.array() = work.array().pow(Scalar(params_.s)); break;
+      case Power::three_halves_regrouped: detail::assign_split(work, -work.array() * work.array().sqrt()); break;
+      case Power::two: detail::assign_split(work, -work.array().square()); break;
+      case Power::general: detail::assign_split(work, -work.array().pow(Scalar(params_.s))); break;
     }
+    return false;
   }
 
   Params params_;

@@ -8,6 +8,16 @@
 
 #include <Eigen/Core>
 
+/// On a law's update(): every call inside it (Eigen's assignment loops among them) is
+/// inlined, so that no small fixed-size vector is passed through memory to an out-of-line
+/// copy. GCC otherwise stops inlining in the larger steps (TMTJ at 7 axes). Empty where the
+/// compiler has no such attribute.
+#if defined(__GNUC__)
+#define TMTJ_FLATTEN __attribute__((flatten))
+#else
+#define TMTJ_FLATTEN
+#endif
+
 namespace tmtj {
 
 /// Marker for run-time sizes, Eigen's own.
