@@ -6,7 +6,8 @@ function(tmtj_add_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE tmtj::tmtj GTest::gtest GTest::gtest_main tmtj_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # Each test carries its executable's name as a label (the native test preset selects by it).
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
 endfunction()
 
 tmtj_add_test(test_control test_array_exp.cpp test_butterworth.cpp test_laws.cpp test_lu_solver.cpp
@@ -40,8 +41,11 @@ target_link_libraries(test_outputs PRIVATE tmtj_io)
 tmtj_add_test(test_op_count test_op_count.cpp)
 
 # End to end through the real executable: reproduce, outputs, malformed scenarios, exit codes.
-tmtj_add_test(test_cli test_cli.cpp)
-target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
-add_dependencies(test_cli tmtj_cli)
-target_compile_definitions(test_cli PRIVATE TMTJ_CLI="$<TARGET_FILE:tmtj_cli>"
-  TMTJ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Needs the tool itself, so it is left out when TMTJ_BUILD_APPS is OFF.
+if(TARGET tmtj_cli)
+  tmtj_add_test(test_cli test_cli.cpp)
+  target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
+  add_dependencies(test_cli tmtj_cli)
+  target_compile_definitions(test_cli PRIVATE TMTJ_CLI="$<TARGET_FILE:tmtj_cli>"
+    TMTJ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -35,6 +35,7 @@
 #include "tmtj/control/task_gains.hpp"
 #include "tmtj/control/tj.hpp"
 #include "tmtj/control/tmtj.hpp"
+#include "fused_multiply_add.hpp"
 
 namespace tmtj {
 
@@ -510,9 +511,13 @@ TEST(MtjLaw, DynamicEqualsFixedOverARun) {
     fill_sample(din, k);
     ASSERT_EQ(fixed.update(fin, fout), Status::Ok);
     ASSERT_EQ(dyn.update(din, dout), Status::Ok);
-    ASSERT_TRUE(same(fout.Q, dout.Q)) << k;
-    ASSERT_TRUE(same(fout.F, dout.F)) << k;
-    ASSERT_TRUE(same(fout.Kt, dout.Kt)) << k;
+    // Bit for bit, unless the build may fuse multiply-adds (fused_multiply_add.hpp): then each
+    // path rounds its own way, and the run carries the differences forward in F_prev. Seen at
+    // -march=native: at most 1e-13 relative over the 100 steps.
+    const double tol = test::fused_or_exact(1e-12);
+    ASSERT_TRUE(near(fout.Q, dout.Q, tol)) << k;
+    ASSERT_TRUE(near(fout.F, dout.F, tol)) << k;
+    ASSERT_TRUE(near(fout.Kt, dout.Kt, tol)) << k;
   }
 }
 
@@ -888,9 +893,14 @@ void random_steps_keep_invariants(const Law& proto, std::uint64_t seed) {
       if ((out.Kt.array() > 1e-3 && out.Kt.array() < 0.999).any()) ++interior;
       ASSERT_TRUE(same(law.stored_command(), out.F)) << k;
       for (Eigen::Index i = 0; i < out.F.size(); ++i) {
-        const double u = 30.0 * in.e(i) + 60.0 * in.edot(i);
+        // F = u + Kt F_prev to a few roundings of its three terms (|30 e|, |60 edot| and
+        // |Kt F_prev|, not |u|: the two gains' products may cancel, and a build that fuses
+        // multiply-adds rounds them differently from this reference).
+        const double pe = 30.0 * in.e(i), de = 60.0 * in.edot(i);
+        const double u = pe + de;
         const double mem = out.Kt(i) * f_prev(i);
-        ASSERT_LE(std::abs(out.F(i) - (u + mem)), 1e-15 * (std::abs(u) + std::abs(mem))) << k;
+        const double scale = std::abs(pe) + std::abs(de) + std::abs(mem);
+        ASSERT_LE(std::abs(out.F(i) - (u + mem)), 1e-15 * scale) << k;
       }
     } else {
       ++overflow;
@@ -995,10 +1005,14 @@ TEST(TmtjLaw, DynamicEqualsFixedOverARun) {
     fill_sample(din, k);
     ASSERT_EQ(fixed.update(fin, fout), Status::Ok);
     ASSERT_EQ(dyn.update(din, dout), Status::Ok);
-    // Same arithmetic, possibly a different summation order inside Eigen's products.
-    ASSERT_TRUE(near(fout.Q, dout.Q, 1e-14)) << k;
-    ASSERT_TRUE(near(fout.F, dout.F, 1e-14)) << k;
-    ASSERT_TRUE(near(fout.Kt, dout.Kt, 1e-14)) << k;
+    // Same arithmetic, possibly a different summation order inside Eigen's products. Where
+    // the build may fuse multiply-adds, each path also rounds its own way, and the run carries
+    // the differences forward through F_prev, the gain and the filter (seen at -march=native:
+    // at most 2.4e-13 relative over the 100 steps).
+    const double tol = test::kFusedMultiplyAdd ? 1e-12 : 1e-14;
+    ASSERT_TRUE(near(fout.Q, dout.Q, tol)) << k;
+    ASSERT_TRUE(near(fout.F, dout.F, tol)) << k;
+    ASSERT_TRUE(near(fout.Kt, dout.Kt, tol)) << k;
   }
 }
 

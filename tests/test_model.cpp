@@ -11,6 +11,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <functional>
@@ -27,6 +28,7 @@
 #include "tmtj/model/mobile_arm.hpp"
 #include "tmtj/model/model.hpp"
 #include "tmtj/model/planar_arm.hpp"
+#include "fused_multiply_add.hpp"
 
 namespace tmtj {
 namespace {
@@ -310,8 +312,23 @@ TEST_P(ModelProperties, JdotQdotMatchesFiniteDifferences) {
 
 // all_terms() (overridden by PlanarArm and MobileArm to share one set of sines and cosines)
 // writes what kinematics(), jdot_qdot() and dynamics() write, bit for bit: MB's closed loop
-// calls it in their place.
+// calls it in their place. Where the build may fuse multiply-adds (fused_multiply_add.hpp),
+// the two paths are inlined differently and may fuse different products, so there they agree
+// to 1e-14 of max(1, |value|) instead (the terms are sums of a few products of size ~10).
 TEST_P(ModelProperties, AllTermsHasTheBitsOfTheSeparateCalls) {
+  const auto expect_same = [](const auto& a, const auto& b, const char* what,
+                              const VectorXd& q) {
+    if (!test::kFusedMultiplyAdd) {
+      EXPECT_EQ(a, b) << what << ", q = " << q.transpose();
+      return;
+    }
+    ASSERT_EQ(a.rows(), b.rows()) << what;
+    ASSERT_EQ(a.cols(), b.cols()) << what;
+    for (Eigen::Index i = 0; i < a.size(); ++i) {
+      EXPECT_LE(std::abs(a(i) - b(i)), 1e-14 * std::max(1.0, std::abs(b(i))))
+          << what << "(" << i << "), q = " << q.transpose();
+    }
+  };
   ModelData all = model().make_data();
   ModelData each = model().make_data();
   for (int trial = 0; trial < 200; ++trial) {
@@ -325,11 +342,11 @@ TEST_P(ModelProperties, AllTermsHasTheBitsOfTheSeparateCalls) {
     model().kinematics(s.q, each);
     model().jdot_qdot(s.q, s.qdot, each);
     model().dynamics(s.q, s.qdot, each);
-    EXPECT_EQ(all.x, each.x) << "q = " << s.q.transpose();
-    EXPECT_EQ(all.J, each.J) << "q = " << s.q.transpose();
-    EXPECT_EQ(all.jdot_qdot, each.jdot_qdot) << "q = " << s.q.transpose();
-    EXPECT_EQ(all.H, each.H) << "q = " << s.q.transpose();
-    EXPECT_EQ(all.C, each.C) << "q = " << s.q.transpose();
+    expect_same(all.x, each.x, "x", s.q);
+    expect_same(all.J, each.J, "J", s.q);
+    expect_same(all.jdot_qdot, each.jdot_qdot, "jdot_qdot", s.q);
+    expect_same(all.H, each.H, "H", s.q);
+    expect_same(all.C, each.C, "C", s.q);
   }
 }
 

@@ -538,12 +538,36 @@ TEST(Plot, ExperimentFiguresArePngAndSvg) {
   }
 }
 
+// The heading shares its line with the key only when both fit on it, so that the key never
+// covers the heading (a 7-joint arm's key fills the panel's width, and took two rows over it).
+TEST(Plot, HeadingGoesAboveAKeyItCannotShareALineWith) {
+  const std::string fits = plot_script(planar_run(), "/tmp/x");
+  EXPECT_NE(fits.find("\"a) MTJ: applied joint torques\" at graph 0, graph 1 left offset 0, char 0.9 "),
+            std::string::npos);
+  // One unit on the axis: the entries leave it to the axis label.
+  EXPECT_NE(fits.find("title \"Q_{a,1}\" with"), std::string::npos);
+  EXPECT_NE(fits.find("title \"e_{x}\" with"), std::string::npos);
+
+  Scenario sc = planar_scenario();
+  sc.sim.duration = 0.1;
+  sc.sim.t_after = 0.05;
+  sc.laws = {law(LawKind::tj, 2)};
+  sc.laws[0].label = "tj_with_a_label_long_enough_to_leave_no_room_for_the_key_beside_it";
+  const std::string above = plot_script(run_experiment(sc), "/tmp/x");
+  const std::string heading = "(TJ): applied joint torques\" at graph 0, graph 1 left offset 0, char ";
+  const std::size_t at = above.find(heading);
+  ASSERT_NE(at, std::string::npos) << above.substr(0, 2000);
+  EXPECT_GT(std::stod(above.substr(at + heading.size())), 1.5);  // one key row below it
+}
+
 TEST(Plot, ScriptHasOneRowPerLawAndUnits) {
   const std::string s = plot_script(mobile_run(), "/tmp/x");
   EXPECT_NE(s.find("a) MTJ: applied joint torques"), std::string::npos);
   EXPECT_NE(s.find("b) TMTJ: end-effector errors"), std::string::npos);
-  EXPECT_NE(s.find("Q_{a,1} [N]"), std::string::npos);  // the prismatic base
+  // The mobile arm's axis holds two units (a prismatic base), so each entry names its own.
+  EXPECT_NE(s.find("Q_{a,1} [N]"), std::string::npos);
   EXPECT_NE(s.find("Q_{a,2} [N m]"), std::string::npos);
+  EXPECT_NE(s.find("e_{θ} [rad]"), std::string::npos);
   EXPECT_NE(s.find("axes x1y2"), std::string::npos);  // e_theta on the right axis
   EXPECT_NE(s.find("set xlabel 't [s]'"), std::string::npos);
   EXPECT_NE(s.find("font 'sans,11'"), std::string::npos);

@@ -260,10 +260,50 @@ void place(std::string& s, const Box& b) {
   s += "set bmargin at screen " + num(b.y0) + "; set tmargin at screen " + num(b.y1) + "\n";
 }
 
-/// The row's heading above the graph's top-left corner (the key sits above its top-right
-/// corner), so neither covers data.
-void heading(std::string& s, const std::string& text) {
-  s += "set label 2 " + quote(text) + " at graph 0, graph 1 left offset 0, char 0.9 noenhanced\n";
+/// Characters a reader sees in an enhanced-text string: markup ('_', '^', braces) dropped,
+/// a UTF-8 sequence counted once.
+std::size_t visible_chars(std::string_view s) {
+  std::size_t n = 0;
+  for (char c : s) {
+    if (c == '_' || c == '^' || c == '{' || c == '}') continue;
+    if ((static_cast<unsigned char>(c) & 0xC0) == 0x80) continue;  // UTF-8 continuation
+    ++n;
+  }
+  return n;
+}
+
+/// The horizontal key above a graph, estimated as gnuplot lays it out: every column as wide as
+/// the widest title, its line sample (samplen 2.5) and spacing; as many columns as fit in the
+/// graph's width. kCharPx is generous, so the estimate errs towards more rows.
+struct KeyExtent {
+  int rows = 0;         ///< rows of entries
+  double width_px = 0;  ///< width of the widest row
+};
+constexpr double kCharPx = 9.0;  ///< px: a wide character of the 11 pt font at this canvas size
+
+KeyExtent key_extent(const std::vector<std::string>& titles, double graph_px) {
+  if (titles.empty()) return {};
+  std::size_t widest = 0;
+  for (const std::string& t : titles) widest = std::max(widest, visible_chars(t));
+  const double column_px = (static_cast<double>(widest) + 5.0) * kCharPx;
+  const std::size_t fit = std::max<std::size_t>(1, static_cast<std::size_t>(graph_px / column_px));
+  const std::size_t columns = std::min(fit, titles.size());
+  return {static_cast<int>((titles.size() + columns - 1) / columns),
+          static_cast<double>(columns) * column_px};
+}
+
+/// The row's heading above the graph's top-left corner, the key above its top-right corner,
+/// so neither covers data. The heading shares the key's line when both fit on it; otherwise
+/// (many entries, as for a 7-joint arm) it goes above the key's rows.
+void heading(std::string& s, const std::string& text, const std::vector<std::string>& key_titles,
+             const Box& box) {
+  const double graph_px = (box.x1 - box.x0) * kWidth;
+  const KeyExtent key = key_extent(key_titles, graph_px);
+  const double text_px = static_cast<double>(visible_chars(text)) * kCharPx;
+  const bool same_line = key.rows <= 1 && text_px + key.width_px + 2.0 * kCharPx <= graph_px;
+  const double offset = same_line ? 0.9 : 0.9 + 1.25 * key.rows;
+  s += "set label 2 " + quote(text) + " at graph 0, graph 1 left offset 0, char " + num(offset) +
+       " noenhanced\n";
 }
 
 void time_axis(std::string& s, bool bottom_row, double duration) {
@@ -359,18 +399,22 @@ void torque_panel(std::string& s, const FigureData& d, std::size_t run, const Bo
   const LawRun& r = d.result.runs[run];
   place(s, box);
   time_axis(s, bottom, d.result.scenario.sim.duration);
-  heading(s, row_letter(run) + law_title(r.spec) + ": applied joint torques");
   bool mixed = false;
   for (Eigen::Index i = 0; i < model.dof(); ++i) mixed = mixed || model.joint_is_prismatic(i);
+  // Each entry names its unit only where the axis holds two (a prismatic joint among them).
+  std::vector<std::string> titles;
+  for (Eigen::Index i = 0; i < model.dof(); ++i) {
+    const std::string j = std::to_string(i + 1);
+    titles.push_back("Q_{a," + j + "}" + (mixed ? " [" + d.unit("Q_a" + j) + "]" : ""));
+  }
+  heading(s, row_letter(run) + law_title(r.spec) + ": applied joint torques", titles, box);
   s += "set ylabel " + quote(mixed ? "Q_{a} [N m], [N]" : "Q_{a} [N m]") + "\n";
   s += "set yrange " + d.torque[run].text() + "\nunset y2tics; unset y2label\n";
   divergence_mark(s, r);
   std::vector<std::string> clauses;
-  for (Eigen::Index i = 0; i < model.dof(); ++i) {
-    const std::string j = std::to_string(i + 1);
+  for (Eigen::Index i = 0; i < model.dof(); ++i)
     clauses.push_back(series(run, d.layout.torque(i), static_cast<std::size_t>(i),
-                             "Q_{a," + j + "} [" + d.unit("Q_a" + j) + "]"));
-  }
+                             titles[static_cast<std::size_t>(i)]));
   s += join_plot(clauses);
   clear_marks(s);
 }
@@ -382,7 +426,11 @@ void error_panel(std::string& s, const FigureData& d, std::size_t run, const Box
   const std::vector<std::string> axes = model.task_names();
   place(s, box);
   time_axis(s, bottom, d.result.scenario.sim.duration);
-  heading(s, row_letter(run) + law_title(r.spec) + ": end-effector errors");
+  // Each entry names its unit (so its axis) only where there are two axes, [m] and [rad].
+  std::vector<std::string> titles;
+  for (const std::string& a : axes)
+    titles.push_back(subscripted("e", a) + (d.has_angle ? " [" + d.unit("e_" + a) + "]" : ""));
+  heading(s, row_letter(run) + law_title(r.spec) + ": end-effector errors", titles, box);
   s += "set ylabel 'position error [m]'\nset yrange " + d.errors[run][0].text() + "\n";
   if (d.has_angle) {
     const std::string c =
@@ -398,9 +446,7 @@ void error_panel(std::string& s, const FigureData& d, std::size_t run, const Box
   for (std::size_t a = 0; a < axes.size(); ++a) {
     const Eigen::Index ai = static_cast<Eigen::Index>(a);
     const bool angle = ai >= model.position_dim();
-    clauses.push_back(series(run, d.layout.error(ai), a,
-                             subscripted("e", axes[a]) + " [" + d.unit("e_" + axes[a]) + "]",
-                             angle ? "axes x1y2" : "axes x1y1"));
+    clauses.push_back(series(run, d.layout.error(ai), a, titles[a], angle ? "axes x1y2" : "axes x1y1"));
   }
   s += join_plot(clauses);
   clear_marks(s);
@@ -429,13 +475,15 @@ void kt_panel(std::string& s, const FigureData& d, std::size_t run, std::size_t 
   const std::vector<std::string> axes = d.result.model->task_names();
   place(s, box);
   time_axis(s, bottom, d.result.scenario.sim.duration);
-  heading(s, row_letter(row) + law_title(d.result.runs[run].spec) + ": switching gains");
+  std::vector<std::string> titles;  // no units: the gains are pure numbers (the axis says [-])
+  for (const std::string& a : axes) titles.push_back("K_{t," + greek(a) + "}");
+  heading(s, row_letter(row) + law_title(d.result.runs[run].spec) + ": switching gains", titles,
+          box);
   s += "set ylabel 'K_{t,ii} [-]'\nset yrange [-0.03:1.05]\nunset y2tics; unset y2label\n";
   divergence_mark(s, d.result.runs[run]);
   std::vector<std::string> clauses;
   for (std::size_t a = 0; a < axes.size(); ++a)
-    clauses.push_back(series(run, d.layout.kt(static_cast<Eigen::Index>(a)), a,
-                             "K_{t," + greek(axes[a]) + "} [-]"));
+    clauses.push_back(series(run, d.layout.kt(static_cast<Eigen::Index>(a)), a, titles[a]));
   s += join_plot(clauses);
   clear_marks(s);
 }
@@ -576,7 +624,8 @@ Range design_range(const std::vector<DesignPoint>& curve, int column) {
 void design_panel(std::string& s, const Box& box, int column, const std::string& title,
                   double e_rel_at_half, const Range& x) {
   place(s, box);
-  heading(s, title);
+  const std::string marker = "k_t = 0.5: E_{rel} = " + short_text(e_rel_at_half);
+  heading(s, title, {marker}, box);
   s += "set xlabel 'E_{rel} [-]'\nset ylabel 'k_{t,ii} [-]'\nset yrange [0:1]\n";
   s += "set xrange " + x.text() + "\n";
   s += "set format x '%g'\nunset y2tics; unset y2label\n";
@@ -586,7 +635,7 @@ void design_panel(std::string& s, const Box& box, int column, const std::string&
        ", first 0.5 nohead lc rgb '#888888' dt 3\n";
   s += "plot $design using " + std::to_string(column) + ":1 notitle with lines lw 1.5 lc rgb '" +
        colour(static_cast<std::size_t>(column - 2)) + "', \\\n  '+' using (" + num(e_rel_at_half) +
-       "):(0.5) every ::0::0 title " + quote("k_t = 0.5: E_{rel} = " + short_text(e_rel_at_half)) +
+       "):(0.5) every ::0::0 title " + quote(marker) +
        " with points pt 7 ps 1.2 lc rgb '#000000'\n";
   s += "unset arrow 4; unset arrow 5\n";
 }
