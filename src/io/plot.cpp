@@ -260,32 +260,37 @@ void place(std::string& s, const Box& b) {
   s += "set bmargin at screen " + num(b.y0) + "; set tmargin at screen " + num(b.y1) + "\n";
 }
 
-/// Characters a reader sees in an enhanced-text string: markup ('_', '^', braces) dropped,
-/// a UTF-8 sequence counted once.
-std::size_t visible_chars(std::string_view s) {
+/// Characters a reader sees: a UTF-8 sequence counted once, and in enhanced text (the keys)
+/// the markup ('_', '^', braces) dropped.
+std::size_t visible_chars(std::string_view s, bool enhanced) {
   std::size_t n = 0;
   for (char c : s) {
-    if (c == '_' || c == '^' || c == '{' || c == '}') continue;
+    if (enhanced && (c == '_' || c == '^' || c == '{' || c == '}')) continue;
     if ((static_cast<unsigned char>(c) & 0xC0) == 0x80) continue;  // UTF-8 continuation
     ++n;
   }
   return n;
 }
 
+/// Widths of the 11 pt font at this canvas size, on the generous side, so that the estimates
+/// below err towards "does not fit". Measured on the figures: about 6.9 px per character of a
+/// heading, and 74 px per key entry of four visible characters (its sample included).
+constexpr double kHeadingCharPx = 7.5;  ///< px per character of a heading
+constexpr double kKeyCharPx = 9.0;      ///< px per character of a key entry
+
 /// The horizontal key above a graph, estimated as gnuplot lays it out: every column as wide as
 /// the widest title, its line sample (samplen 2.5) and spacing; as many columns as fit in the
-/// graph's width. kCharPx is generous, so the estimate errs towards more rows.
+/// graph's width.
 struct KeyExtent {
   int rows = 0;         ///< rows of entries
   double width_px = 0;  ///< width of the widest row
 };
-constexpr double kCharPx = 9.0;  ///< px: a wide character of the 11 pt font at this canvas size
 
 KeyExtent key_extent(const std::vector<std::string>& titles, double graph_px) {
   if (titles.empty()) return {};
   std::size_t widest = 0;
-  for (const std::string& t : titles) widest = std::max(widest, visible_chars(t));
-  const double column_px = (static_cast<double>(widest) + 5.0) * kCharPx;
+  for (const std::string& t : titles) widest = std::max(widest, visible_chars(t, true));
+  const double column_px = (static_cast<double>(widest) + 5.0) * kKeyCharPx;
   const std::size_t fit = std::max<std::size_t>(1, static_cast<std::size_t>(graph_px / column_px));
   const std::size_t columns = std::min(fit, titles.size());
   return {static_cast<int>((titles.size() + columns - 1) / columns),
@@ -299,8 +304,8 @@ void heading(std::string& s, const std::string& text, const std::vector<std::str
              const Box& box) {
   const double graph_px = (box.x1 - box.x0) * kWidth;
   const KeyExtent key = key_extent(key_titles, graph_px);
-  const double text_px = static_cast<double>(visible_chars(text)) * kCharPx;
-  const bool same_line = key.rows <= 1 && text_px + key.width_px + 2.0 * kCharPx <= graph_px;
+  const double text_px = static_cast<double>(visible_chars(text, false)) * kHeadingCharPx;
+  const bool same_line = key.rows <= 1 && text_px + key.width_px + 2.0 * kKeyCharPx <= graph_px;
   const double offset = same_line ? 0.9 : 0.9 + 1.25 * key.rows;
   s += "set label 2 " + quote(text) + " at graph 0, graph 1 left offset 0, char " + num(offset) +
        " noenhanced\n";
