@@ -21,7 +21,10 @@ inline constexpr bool kFusedMultiplyAdd = true;
 inline constexpr bool kFusedMultiplyAdd = false;
 #endif
 
-/// `tol` where the build may contract, 0 (bit for bit) where it may not.
-constexpr double fused_or_exact(double tol) { return kFusedMultiplyAdd ? tol : 0.0; }
+/// A comparison's tolerance: `fused` where the build may contract, `otherwise` (by default 0:
+/// bit for bit) where it may not.
+constexpr double fused_or(double fused, double otherwise = 0.0) {
+  return kFusedMultiplyAdd ? fused : otherwise;
+}
 
 }  // namespace tmtj::test

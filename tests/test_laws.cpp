@@ -36,6 +36,7 @@
 #include "tmtj/control/tj.hpp"
 #include "tmtj/control/tmtj.hpp"
 #include "fused_multiply_add.hpp"
+#include "near.hpp"
 
 namespace tmtj {
 
@@ -72,27 +73,7 @@ const Vector2d kE2(0.05, 0.1), kEdot2(-0.1, 0.2);
 // =============================================================================================
 // Helpers
 
-/// |a - b| <= tol * max(1, |b|) elementwise, with the offending entry in the message.
-template <class A, class B>
-testing::AssertionResult near(const Eigen::DenseBase<A>& a, const Eigen::DenseBase<B>& b,
-                              double tol) {
-  if (a.rows() != b.rows() || a.cols() != b.cols()) {
-    return testing::AssertionFailure() << "size " << a.rows() << "x" << a.cols() << " vs "
-                                       << b.rows() << "x" << b.cols();
-  }
-  for (Eigen::Index i = 0; i < a.rows(); ++i) {
-    for (Eigen::Index j = 0; j < a.cols(); ++j) {
-      const double x = a(i, j), y = b(i, j);
-      if (!(std::abs(x - y) <= tol * std::max(1.0, std::abs(y)))) {
-        std::ostringstream os;
-        os.precision(17);
-        os << "entry (" << i << ", " << j << "): " << x << " vs " << y << " (tol " << tol << ")";
-        return testing::AssertionFailure() << os.str();
-      }
-    }
-  }
-  return testing::AssertionSuccess();
-}
+using test::near;  // near.hpp
 
 /// Same sizes and bit-for-bit equal entries (a NaN never equals anything).
 template <class A, class B>
@@ -514,7 +495,7 @@ TEST(MtjLaw, DynamicEqualsFixedOverARun) {
     // Bit for bit, unless the build may fuse multiply-adds (fused_multiply_add.hpp): then each
     // path rounds its own way, and the run carries the differences forward in F_prev. Seen at
     // -march=native: at most 1e-13 relative over the 100 steps.
-    const double tol = test::fused_or_exact(1e-12);
+    const double tol = test::fused_or(1e-12);
     ASSERT_TRUE(near(fout.Q, dout.Q, tol)) << k;
     ASSERT_TRUE(near(fout.F, dout.F, tol)) << k;
     ASSERT_TRUE(near(fout.Kt, dout.Kt, tol)) << k;
@@ -1009,7 +990,7 @@ TEST(TmtjLaw, DynamicEqualsFixedOverARun) {
     // the build may fuse multiply-adds, each path also rounds its own way, and the run carries
     // the differences forward through F_prev, the gain and the filter (seen at -march=native:
     // at most 2.4e-13 relative over the 100 steps).
-    const double tol = test::kFusedMultiplyAdd ? 1e-12 : 1e-14;
+    const double tol = test::fused_or(1e-12, 1e-14);
     ASSERT_TRUE(near(fout.Q, dout.Q, tol)) << k;
     ASSERT_TRUE(near(fout.F, dout.F, tol)) << k;
     ASSERT_TRUE(near(fout.Kt, dout.Kt, tol)) << k;

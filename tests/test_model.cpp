@@ -29,6 +29,7 @@
 #include "tmtj/model/model.hpp"
 #include "tmtj/model/planar_arm.hpp"
 #include "fused_multiply_add.hpp"
+#include "near.hpp"
 
 namespace tmtj {
 namespace {
@@ -316,19 +317,7 @@ TEST_P(ModelProperties, JdotQdotMatchesFiniteDifferences) {
 // the two paths are inlined differently and may fuse different products, so there they agree
 // to 1e-14 of max(1, |value|) instead (the terms are sums of a few products of size ~10).
 TEST_P(ModelProperties, AllTermsHasTheBitsOfTheSeparateCalls) {
-  const auto expect_same = [](const auto& a, const auto& b, const char* what,
-                              const VectorXd& q) {
-    if (!test::kFusedMultiplyAdd) {
-      EXPECT_EQ(a, b) << what << ", q = " << q.transpose();
-      return;
-    }
-    ASSERT_EQ(a.rows(), b.rows()) << what;
-    ASSERT_EQ(a.cols(), b.cols()) << what;
-    for (Eigen::Index i = 0; i < a.size(); ++i) {
-      EXPECT_LE(std::abs(a(i) - b(i)), 1e-14 * std::max(1.0, std::abs(b(i))))
-          << what << "(" << i << "), q = " << q.transpose();
-    }
-  };
+  const double tol = test::fused_or(1e-14);  // 0, bit for bit, without FMA
   ModelData all = model().make_data();
   ModelData each = model().make_data();
   for (int trial = 0; trial < 200; ++trial) {
@@ -342,11 +331,11 @@ TEST_P(ModelProperties, AllTermsHasTheBitsOfTheSeparateCalls) {
     model().kinematics(s.q, each);
     model().jdot_qdot(s.q, s.qdot, each);
     model().dynamics(s.q, s.qdot, each);
-    expect_same(all.x, each.x, "x", s.q);
-    expect_same(all.J, each.J, "J", s.q);
-    expect_same(all.jdot_qdot, each.jdot_qdot, "jdot_qdot", s.q);
-    expect_same(all.H, each.H, "H", s.q);
-    expect_same(all.C, each.C, "C", s.q);
+    EXPECT_TRUE(test::near(all.x, each.x, tol)) << "x, q = " << s.q.transpose();
+    EXPECT_TRUE(test::near(all.J, each.J, tol)) << "J, q = " << s.q.transpose();
+    EXPECT_TRUE(test::near(all.jdot_qdot, each.jdot_qdot, tol)) << "jdot_qdot, q = " << s.q.transpose();
+    EXPECT_TRUE(test::near(all.H, each.H, tol)) << "H, q = " << s.q.transpose();
+    EXPECT_TRUE(test::near(all.C, each.C, tol)) << "C, q = " << s.q.transpose();
   }
 }
 
