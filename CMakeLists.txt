@@ -94,6 +94,22 @@ if(TMTJ_BUILD_APPS OR TMTJ_BUILD_TESTS OR TMTJ_BUILD_FUZZ)
   endif()
 endif()
 
+# Table 11.1 counted (include/tmtj/analysis/op_count.hpp): the laws instantiated with the
+# counting scalar, one file per law family (MB, the heaviest, over three) so that they compile
+# side by side. Linked by `tmtj ops` and test_op_count, not part of the embedded library.
+if(TMTJ_BUILD_APPS OR TMTJ_BUILD_TESTS)
+  add_library(tmtj_op_count STATIC
+    src/analysis/op_count.cpp
+    src/analysis/op_count_tj.cpp
+    src/analysis/op_count_mtj.cpp
+    src/analysis/op_count_tmtj.cpp
+    src/analysis/op_count_mb.cpp
+    src/analysis/op_count_mb_n1to5.cpp
+    src/analysis/op_count_mb_n6to7.cpp
+  )
+  target_link_libraries(tmtj_op_count PUBLIC tmtj::tmtj PRIVATE tmtj_warnings)
+endif()
+
 if(TMTJ_BUILD_APPS)
   add_subdirectory(apps)
 endif()
@@ -115,6 +131,9 @@ install(TARGETS tmtj EXPORT tmtjTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS tmtj_warnings EXPORT tmtjTargets)
+if(TARGET tmtj_op_count)  # what op_count.hpp's count_law_ops() and op_count_report() link to
+  install(TARGETS tmtj_op_count EXPORT tmtjTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endif()
 install(DIRECTORY include/tmtj DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
   FILES_MATCHING PATTERN "*.hpp")
 install(EXPORT tmtjTargets NAMESPACE tmtj:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tmtj)

@@ -11,7 +11,7 @@ add_executable(tmtj_cli
   tmtj/cmd_info.cpp
 )
 set_target_properties(tmtj_cli PROPERTIES OUTPUT_NAME tmtj)
-target_link_libraries(tmtj_cli PRIVATE tmtj_io CLI11::CLI11 tmtj_warnings)
+target_link_libraries(tmtj_cli PRIVATE tmtj_io tmtj_op_count CLI11::CLI11 tmtj_warnings)
 target_compile_definitions(tmtj_cli PRIVATE TMTJ_VERSION="${PROJECT_VERSION}"
   TMTJ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 install(TARGETS tmtj_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -37,8 +37,10 @@ endif()
 tmtj_add_test(test_outputs test_outputs.cpp)
 target_link_libraries(test_outputs PRIVATE tmtj_io)
 
-# Table 11.1 counted: operation counts of every law equal our derived formulas (op_count.hpp).
+# Table 11.1 counted: operation counts of every law equal our derived formulas (op_count.hpp,
+# src/analysis/op_count*.cpp).
 tmtj_add_test(test_op_count test_op_count.cpp)
+target_link_libraries(test_op_count PRIVATE tmtj_op_count)
 
 # End to end through the real executable: reproduce, outputs, malformed scenarios, exit codes.
 # Needs the tool itself, so it is left out when TMTJ_BUILD_APPS is OFF.
