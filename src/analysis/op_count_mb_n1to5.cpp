@@ -4,10 +4,10 @@
 
 namespace tmtj::opcount::detail {
 
-template LawOpCount count_sized<Family::mb, 1>(CountedLaw, int, GainPath, Sizing);
-template LawOpCount count_sized<Family::mb, 2>(CountedLaw, int, GainPath, Sizing);
-template LawOpCount count_sized<Family::mb, 3>(CountedLaw, int, GainPath, Sizing);
-template LawOpCount count_sized<Family::mb, 4>(CountedLaw, int, GainPath, Sizing);
-template LawOpCount count_sized<Family::mb, 5>(CountedLaw, int, GainPath, Sizing);
+template LawOpCount count_sized<Family::mb, 1>(CountedLaw, int, GainPath);
+template LawOpCount count_sized<Family::mb, 2>(CountedLaw, int, GainPath);
+template LawOpCount count_sized<Family::mb, 3>(CountedLaw, int, GainPath);
+template LawOpCount count_sized<Family::mb, 4>(CountedLaw, int, GainPath);
+template LawOpCount count_sized<Family::mb, 5>(CountedLaw, int, GainPath);
 
 }  // namespace tmtj::opcount::detail

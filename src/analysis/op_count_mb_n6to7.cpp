@@ -4,7 +4,7 @@
 
 namespace tmtj::opcount::detail {
 
-template LawOpCount count_sized<Family::mb, 6>(CountedLaw, int, GainPath, Sizing);
-template LawOpCount count_sized<Family::mb, 7>(CountedLaw, int, GainPath, Sizing);
+template LawOpCount count_sized<Family::mb, 6>(CountedLaw, int, GainPath);
+template LawOpCount count_sized<Family::mb, 7>(CountedLaw, int, GainPath);
 
 }  // namespace tmtj::opcount::detail

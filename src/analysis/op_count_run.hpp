@@ -119,9 +119,10 @@ LawOpCount run_count(Law& law, typename Law::Input& in, CountedLaw which, GainPa
   return r;
 }
 
-/// The law families counted, one translation unit each (op_count_<family>.cpp): a family's
-/// 9 instantiations (N = 1..8 fixed, and dynamic) with CountingScalar are the expensive part
-/// of the build, so they are compiled once, side by side, and not in every file that counts.
+/// The law families counted, each in its own translation unit (op_count_<family>.cpp; MB's
+/// sizes over three, see below): a family's 9 instantiations (N = 1..8 fixed, and dynamic)
+/// with CountingScalar are the expensive part of the build, so they are compiled once, side
+/// by side, and not in every file that counts.
 enum class Family { tj, mtj, tmtj, mb };
 
 constexpr Family family_of(CountedLaw l) noexcept {
@@ -135,11 +136,13 @@ constexpr Family family_of(CountedLaw l) noexcept {
   return Family::tj;
 }
 
-/// One steady-state update() of `which` (of family F) at compile-time size NF (N = n rows).
+/// One steady-state update() of `which` (of family F) at compile-time size NF (N = n rows;
+/// NF = Eigen::Dynamic is the dynamic-size instantiation).
 template <Family F, int NF>
-LawOpCount count_sized(CountedLaw which, int n, GainPath g, Sizing s) {
+LawOpCount count_sized(CountedLaw which, int n, GainPath g) {
   using CS = CountingScalar;
   constexpr int N = NF;  // Eigen::Dynamic or the fixed size
+  constexpr Sizing s = N == Eigen::Dynamic ? Sizing::dynamic : Sizing::fixed;
   Lcg rng(static_cast<std::uint64_t>(n) * 7919 + static_cast<std::uint64_t>(which));
   const Mat<CS, N> kp = gain<CS, N>(n, 30.0, 1.0, g);
   const Mat<CS, N> kd = gain<CS, N>(n, 60.0, 2.0, g);
@@ -181,7 +184,7 @@ LawOpCount count_sized(CountedLaw which, int n, GainPath g, Sizing s) {
 template <Family F, int... Ns>
 LawOpCount count_fixed(CountedLaw which, int n, GainPath g, std::integer_sequence<int, Ns...>) {
   LawOpCount r;
-  ((n == Ns + 1 ? (void)(r = count_sized<F, Ns + 1>(which, n, g, Sizing::fixed)) : (void)0), ...);
+  ((n == Ns + 1 ? (void)(r = count_sized<F, Ns + 1>(which, n, g)) : (void)0), ...);
   return r;
 }
 
@@ -190,7 +193,7 @@ LawOpCount count_fixed(CountedLaw which, int n, GainPath g, std::integer_sequenc
 /// instantiating it again).
 template <Family F>
 LawOpCount count_family(CountedLaw which, int n, GainPath g, Sizing s) {
-  if (s == Sizing::dynamic) return count_sized<F, Eigen::Dynamic>(which, n, g, s);
+  if (s == Sizing::dynamic) return count_sized<F, Eigen::Dynamic>(which, n, g);
   return count_fixed<F>(which, n, g, std::make_integer_sequence<int, kMaxCountedN>{});
 }
 
@@ -202,12 +205,12 @@ extern template LawOpCount count_family<Family::mb>(CountedLaw, int, GainPath, S
 // MB's sizes, the heaviest instantiations (the LU and its solves, unrolled), are spread over
 // three files so that no single file holds the build up: N = 1..5 in op_count_mb_n1to5.cpp,
 // N = 6, 7 in op_count_mb_n6to7.cpp, N = 8 and dynamic with count_family in op_count_mb.cpp.
-extern template LawOpCount count_sized<Family::mb, 1>(CountedLaw, int, GainPath, Sizing);
-extern template LawOpCount count_sized<Family::mb, 2>(CountedLaw, int, GainPath, Sizing);
-extern template LawOpCount count_sized<Family::mb, 3>(CountedLaw, int, GainPath, Sizing);
-extern template LawOpCount count_sized<Family::mb, 4>(CountedLaw, int, GainPath, Sizing);
-extern template LawOpCount count_sized<Family::mb, 5>(CountedLaw, int, GainPath, Sizing);
-extern template LawOpCount count_sized<Family::mb, 6>(CountedLaw, int, GainPath, Sizing);
-extern template LawOpCount count_sized<Family::mb, 7>(CountedLaw, int, GainPath, Sizing);
+extern template LawOpCount count_sized<Family::mb, 1>(CountedLaw, int, GainPath);
+extern template LawOpCount count_sized<Family::mb, 2>(CountedLaw, int, GainPath);
+extern template LawOpCount count_sized<Family::mb, 3>(CountedLaw, int, GainPath);
+extern template LawOpCount count_sized<Family::mb, 4>(CountedLaw, int, GainPath);
+extern template LawOpCount count_sized<Family::mb, 5>(CountedLaw, int, GainPath);
+extern template LawOpCount count_sized<Family::mb, 6>(CountedLaw, int, GainPath);
+extern template LawOpCount count_sized<Family::mb, 7>(CountedLaw, int, GainPath);
 
 }  // namespace tmtj::opcount::detail

@@ -35,8 +35,8 @@
 ///
 /// The counting runs live in the `tmtj_op_count` library (src/analysis/op_count*.cpp): the
 /// laws instantiated with CountingScalar for N = 1..8, fixed and dynamic, are the heaviest
-/// code in the build, so they are compiled once, one file per law family, and linked by the
-/// `tmtj ops` command and the test. The tally type, the scalar and the closed forms below
+/// code in the build, so they are compiled once, one file per law family (MB over three), and
+/// linked by the `tmtj ops` command and the test. The tally type, the scalar and the closed forms below
 /// stay header-only (the benchmarks use the closed forms without linking the library).
 
 #include <Eigen/Core>
