@@ -199,6 +199,7 @@ void bench_closed_loop_ref(benchmark::State& state) {
       (void)law.update(in, out);
       qa = out.Q;
       if (k + 1 == kSamples) break;
+      arm.anchor_trig(y.head<2>(), data);  // as ClosedFormRk4Plant does
       rk4_step(f, t, dt, y, ws);
     }
     checksum += y(0);

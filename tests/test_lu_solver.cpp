@@ -62,6 +62,31 @@ TEST(LuSolver, FixedSizeMatchesDynamic) {
   EXPECT_NEAR(fixed.rcond(), dyn.rcond(), 1e-14);
 }
 
+// At N = 2 a matrix right-hand side is solved column by column (lu_solver.hpp): each
+// column of X = A^-T B has the bits of the vector solve of that column, and X solves
+// A^T X = B as Eigen's own factorisation does, over well and badly conditioned A.
+TEST(LuSolver, TwoByTwoMatrixSolveIsItsColumnSolves) {
+  std::mt19937_64 rng(23);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Matrix2d a = random_matrix(2, rng, trial % 2 ? 0.0 : 2.0);
+    const Eigen::Matrix2d b = random_matrix(2, rng, 0.0);
+    LuSolver<2> lu;
+    lu.compute(a);
+    Eigen::Matrix2d x;
+    lu.solve_transposed(b, x);
+    for (Eigen::Index j = 0; j < 2; ++j) {
+      Eigen::Vector2d col;
+      lu.solve_transposed(Eigen::Vector2d(b.col(j)), col);
+      EXPECT_EQ(x(0, j), col(0)) << "trial " << trial << ", column " << j;
+      EXPECT_EQ(x(1, j), col(1)) << "trial " << trial << ", column " << j;
+    }
+    const Eigen::PartialPivLU<Eigen::Matrix2d> ref(a);
+    const Eigen::Matrix2d expected = ref.transpose().solve(b);
+    EXPECT_LE((x - expected).norm(), 1e-13 * expected.norm() / ref.rcond()) << "trial " << trial;
+    EXPECT_LE((a.transpose() * x - b).norm(), 1e-13 * b.norm() / ref.rcond()) << "trial " << trial;
+  }
+}
+
 TEST(LuSolver, SingularAndDegenerate) {
   LuSolver<> lu(3);
   lu.compute(Eigen::MatrixXd::Zero(3, 3));

@@ -396,6 +396,48 @@ TEST_P(ModelProperties, ForwardDynamicsMatchesTheCholeskyDefault) {
   }
 }
 
+// Model::anchor_trig: forward dynamics at configurations near the anchor (an RK4 step's
+// stages) forms its sines and cosines by angle addition. At the anchor itself it has the
+// bits of the call without an anchor; near it, the same accelerations to rounding; beyond
+// the series' range (1/16 rad), and with a ModelData that has no anchor fields, the bits of
+// the call without an anchor again.
+TEST_P(ModelProperties, ForwardDynamicsNearItsTrigAnchor) {
+  std::uniform_real_distribution<double> torque(-50.0, 50.0);
+  std::uniform_real_distribution<double> step(-kMaxAngleIncrement, kMaxAngleIncrement);
+  const Eigen::Index n = model().dof();
+  ModelData plain = model().make_data();
+  ModelData anchored = model().make_data();
+  ModelData bare;  // no anchor fields at all
+  double worst = 0.0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const State s = random_state(model(), rng_);
+    VectorXd tau(n);
+    for (Eigen::Index i = 0; i < n; ++i) tau(i) = torque(rng_);
+    model().anchor_trig(s.q, anchored);
+    VectorXd a(n), a_ref(n), a_bare(n);
+    model().forward_dynamics(s.q, s.qdot, tau, anchored, a);
+    model().forward_dynamics(s.q, s.qdot, tau, plain, a_ref);
+    model().forward_dynamics(s.q, s.qdot, tau, bare, a_bare);
+    EXPECT_TRUE((a.array() == a_ref.array()).all()) << "at the anchor, q = " << s.q.transpose();
+    EXPECT_TRUE((a_bare.array() == a_ref.array()).all()) << "without anchor fields, q = " << s.q.transpose();
+
+    VectorXd near = s.q, far = s.q;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      near(i) += step(rng_);
+      far(i) += 0.5;
+    }
+    model().forward_dynamics(near, s.qdot, tau, anchored, a);
+    model().forward_dynamics(near, s.qdot, tau, plain, a_ref);
+    const double scale = 1.0 + a_ref.cwiseAbs().maxCoeff();
+    worst = std::max(worst, max_abs(a - a_ref) / scale);
+    EXPECT_LE(max_abs(a - a_ref), 1e-13 * scale) << "near the anchor, q = " << near.transpose();
+    model().forward_dynamics(far, s.qdot, tau, anchored, a);
+    model().forward_dynamics(far, s.qdot, tau, plain, a_ref);
+    EXPECT_TRUE((a.array() == a_ref.array()).all()) << "beyond the series' range, q = " << far.transpose();
+  }
+  RecordProperty("worst_relative_difference_in_2^-53", std::to_string(worst / std::ldexp(1.0, -53)));
+}
+
 TEST_P(ModelProperties, MakeDataSizesEveryField) {
   const Eigen::Index n = model().dof();
   const Eigen::Index m = model().task_dim();
@@ -407,6 +449,10 @@ TEST_P(ModelProperties, MakeDataSizesEveryField) {
   EXPECT_EQ(d.H.rows(), n);
   EXPECT_EQ(d.H.cols(), n);
   EXPECT_EQ(d.C.size(), n);
+  EXPECT_EQ(d.anchor_q.size(), n);
+  EXPECT_EQ(d.anchor_sin.size(), n);
+  EXPECT_EQ(d.anchor_cos.size(), n);
+  EXPECT_TRUE(d.anchor_q.array().isNaN().all());  // no anchor until anchor_trig()
   EXPECT_FALSE(d.scratch);
   EXPECT_EQ(static_cast<Eigen::Index>(model().joint_names().size()), n);
   EXPECT_EQ(static_cast<Eigen::Index>(model().task_names().size()), m);
@@ -469,6 +515,46 @@ std::vector<std::pair<std::function<void(PlanarArmParams&)>, std::string>> broke
   // lc2 = 0.5 fits l2 = 1 but not a shortened l2 = 0.4
   cases.emplace_back([](PlanarArmParams& p) { p.l2 = 0.4; }, "lc2");
   return cases;
+}
+
+// angle_increment.hpp: sin and cos of q near an anchor q_a by angle addition and a series.
+TEST(SinCosNear, WithinTwoToTheMinus52OfLibmOverTheSeriesRange) {
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> anchor(-20.0, 20.0);
+  std::uniform_real_distribution<double> step(-kMaxAngleIncrement, kMaxAngleIncrement);
+  double worst = 0.0;
+  for (int trial = 0; trial < 200000; ++trial) {
+    const double qa = anchor(rng);
+    // Every fourth trial at the ends of the range, where the series' truncation is largest.
+    const double d = trial % 4 == 0 ? (trial % 8 == 0 ? kMaxAngleIncrement : -kMaxAngleIncrement)
+                                     : step(rng);
+    const double q = qa + d;
+    const SinCos r = sincos_near(q, qa, std::sin(qa), std::cos(qa));
+    worst = std::max({worst, std::abs(r.s - std::sin(q)), std::abs(r.c - std::cos(q))});
+  }
+  EXPECT_LE(worst, std::ldexp(1.0, -52));
+  RecordProperty("worst_absolute_difference_in_2^-53", std::to_string(worst / std::ldexp(1.0, -53)));
+}
+
+TEST(SinCosNear, AnchorBitsAtZeroIncrementAndLibmOutsideTheRange) {
+  for (double qa : {-7.5, -1.0, 0.3, 2.0, 13.0}) {
+    const double sa = std::sin(qa), ca = std::cos(qa);
+    const SinCos at = sincos_near(qa, qa, sa, ca);
+    EXPECT_EQ(at.s, sa);
+    EXPECT_EQ(at.c, ca);
+    for (double d : {0.0625000001, -0.07, 0.5, 3.0}) {
+      const SinCos out = sincos_near(qa + d, qa, sa, ca);
+      EXPECT_EQ(out.s, std::sin(qa + d)) << qa << " + " << d;
+      EXPECT_EQ(out.c, std::cos(qa + d)) << qa << " + " << d;
+    }
+  }
+  // No anchor (NaN) and non-finite q: libm's values (NaN for an infinite q).
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const SinCos none = sincos_near(0.4, nan, 0.0, 1.0);
+  EXPECT_EQ(none.s, std::sin(0.4));
+  EXPECT_EQ(none.c, std::cos(0.4));
+  EXPECT_TRUE(std::isnan(sincos_near(std::numeric_limits<double>::infinity(), 1.0, 0.8, 0.5).s));
+  EXPECT_TRUE(std::isnan(sincos_near(nan, 1.0, 0.8, 0.5).c));
 }
 
 TEST(PlanarArmParamsTest, RejectsEachInvalidField) {

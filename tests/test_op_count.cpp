@@ -151,8 +151,16 @@ TEST(LawCounts, ClosedFormsBesideTheChapter) {
     EXPECT_EQ(mj.mul, s2 + 3 * N * N);
     EXPECT_EQ(mj.add, s2 + 4 * N * N);
     EXPECT_LT(mj.mul, chapter_count(CountedLaw::mb_joint_space, n).mul);
-    // MB task space, 2 <= N <= 4: 2N^3 + s2 + 6N^2 + N.
-    if (n >= 2 && n <= 4) {
+    // MB task space, N = 2 (its two solves with N right-hand sides column by column, as
+    // 2N vector solves): 2N^3 + s2 + 2N^2 + N.
+    if (n == 2) {
+      const OpCounts mt = law(CountedLaw::mb_task_space, GainPath::diagonal);
+      EXPECT_EQ(mt.mul, 2 * N * N * N + s2 + 2 * N * N + N);
+      EXPECT_EQ(mt.add, 2 * N * N * N + s2 + 3 * N * N - N);
+      EXPECT_EQ(mt.div, N * (N - 1) / 2 + 2 * N * N + N);
+    }
+    // MB task space, 3 <= N <= 4 (Eigen's blocked solve, one panel): 2N^3 + s2 + 6N^2 + N.
+    if (n >= 3 && n <= 4) {
       const OpCounts mt = law(CountedLaw::mb_task_space, GainPath::diagonal);
       EXPECT_EQ(mt.mul, 2 * N * N * N + s2 + 6 * N * N + N);
       EXPECT_EQ(mt.add, 2 * N * N * N + s2 + 7 * N * N - N);

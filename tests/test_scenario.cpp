@@ -446,7 +446,7 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(Loader, LargeInputsFailFast) {
   // Large inputs (a quarter of the size limit each): the loader must answer in linear time.
   std::string many_keys;
-  for (int i = 0; many_keys.size() < 250000; ++i) many_keys += "k" + std::to_string(i) + ": 1\n";
+  for (int i = 0; many_keys.size() < 250000; ++i) many_keys.append("k").append(std::to_string(i)).append(": 1\n");
   EXPECT_THROW((void)parse_scenario(many_keys, "big.yaml"), ScenarioError);
   std::string duplicates = "sim:\n";
   while (duplicates.size() < 250000) duplicates += "  dt: 1\n";

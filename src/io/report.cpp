@@ -158,7 +158,7 @@ std::string md_table(const Table& t) {
   out += "\n";
   for (const auto& row : t.rows) {
     out += "|";
-    for (const Inline& cell : row) out += " " + md_inline(cell) + " |";
+    for (const Inline& cell : row) out.append(" ").append(md_inline(cell)).append(" |");
     out += "\n";
   }
   return out;
@@ -325,7 +325,7 @@ std::string vector_text(const Eigen::VectorXd& v, const std::vector<std::string>
 std::string matrix_text(const Eigen::MatrixXd& m) {
   if (m.size() == 0) return "—";
   const Eigen::MatrixXd off = m - Eigen::MatrixXd(m.diagonal().asDiagonal());
-  if (off.cwiseAbs().maxCoeff() == 0.0) {
+  if ((off.array() == 0.0).all()) {
     std::string out = "diag(";
     for (Eigen::Index i = 0; i < m.rows(); ++i) out += (i ? ", " : "") + short_num(m(i, i));
     return out + ")";

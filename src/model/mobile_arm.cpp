@@ -40,6 +40,8 @@ struct LinkAngles {
       : c2(std::cos(q(1))), s2(std::sin(q(1))), c3(std::cos(q(2))), s3(std::sin(q(2))),
         // angle addition: cos(q2 + q3), sin(q2 + q3) without two more trig calls
         c23(c2 * c3 - s2 * s3), s23(s2 * c3 + c2 * s3) {}
+  LinkAngles(SinCos a2, SinCos a3) noexcept
+      : c2(a2.c), s2(a2.s), c3(a3.c), s3(a3.s), c23(c2 * c3 - s2 * s3), s23(s2 * c3 + c2 * s3) {}
 };
 
 /// (3 x 1) (x, y, theta): the fixed-base arm's tip shifted by the base position q1.
@@ -229,17 +231,24 @@ void MobileArm::all_terms(const ConstVec& q, const ConstVec& qdot, ModelData& da
 }
 
 void MobileArm::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const ConstVec& tau,
-                                 ModelData& /*data*/, Eigen::Ref<Eigen::VectorXd> qddot) const noexcept {
-  // H and C from one set of sines and cosines, then qddot = H^-1 (tau - C) by Eigen's 3 x 3
-  // cofactor inverse: one division on the critical path, where a Cholesky solve chains three
-  // square roots and six divisions. H is positive definite (the kinetic energy of a system
-  // of positive masses), and well conditioned for the chapter's parameters.
-  const LinkAngles a(Eigen::Vector3d(q(0), q(1), q(2)));
+                                 ModelData& data, Eigen::Ref<Eigen::VectorXd> qddot) const noexcept {
+  // H and C from one set of sines and cosines (from data's anchor near it, anchor_trig(),
+  // else from libm), then qddot = H^-1 (tau - C) by Eigen's 3 x 3 cofactor inverse: one
+  // division on the critical path, where a Cholesky solve chains three square roots and six
+  // divisions. H is positive definite (the kinetic energy of a system of positive masses),
+  // and well conditioned for the chapter's parameters.
+  const LinkAngles a(detail::anchored_sincos(data, 1, q(1)), detail::anchored_sincos(data, 2, q(2)));
   const Eigen::Matrix3d H = mobile_arm::inertia_at(p_, a);
   const Eigen::Vector3d r =
       Eigen::Vector3d(tau(0), tau(1), tau(2)) -
       mobile_arm::bias_at(p_, a, Eigen::Vector3d(qdot(0), qdot(1), qdot(2)));
   qddot = H.inverse() * r;
+}
+
+void MobileArm::anchor_trig(const ConstVec& q, ModelData& data) const noexcept {
+  // The arm's two joint angles (q1 is the base's position).
+  detail::set_anchor(data, 1, q(1));
+  detail::set_anchor(data, 2, q(2));
 }
 
 double MobileArm::potential_energy(const ConstVec& q) const noexcept {

@@ -1,6 +1,7 @@
 #include "tmtj/model/model.hpp"
 
 #include <Eigen/Cholesky>
+#include <limits>
 
 namespace tmtj {
 
@@ -13,8 +14,13 @@ ModelData Model::make_data() const {
   d.jdot_qdot = Eigen::VectorXd::Zero(m);
   d.H = Eigen::MatrixXd::Zero(n, n);
   d.C = Eigen::VectorXd::Zero(n);
+  d.anchor_q = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::quiet_NaN());
+  d.anchor_sin = Eigen::VectorXd::Zero(n);
+  d.anchor_cos = Eigen::VectorXd::Ones(n);
   return d;
 }
+
+void Model::anchor_trig(const ConstVec& /*q*/, ModelData& /*data*/) const noexcept {}
 
 namespace {
 

@@ -50,6 +50,8 @@ struct LinkAngles {
       : c1(std::cos(q(0))), s1(std::sin(q(0))), c2(std::cos(q(1))), s2(std::sin(q(1))),
         // angle addition: cos(q1 + q2), sin(q1 + q2) without two more trig calls
         c12(c1 * c2 - s1 * s2), s12(s1 * c2 + c1 * s2) {}
+  LinkAngles(SinCos a1, SinCos a2) noexcept
+      : c1(a1.c), s1(a1.s), c2(a2.c), s2(a2.s), c12(c1 * c2 - s1 * s2), s12(s1 * c2 + c1 * s2) {}
 };
 
 /// (2 x 1) x = l1 (c1, s1) + l2 (c12, s12).
@@ -207,25 +209,21 @@ void PlanarArm::all_terms(const ConstVec& q, const ConstVec& qdot, ModelData& da
 }
 
 void PlanarArm::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const ConstVec& tau,
-                                 ModelData& /*data*/, Eigen::Ref<Eigen::VectorXd> qddot) const noexcept {
+                                 ModelData& data, Eigen::Ref<Eigen::VectorXd> qddot) const noexcept {
   // H and C as dynamics() forms them. Without gravity only the elbow angle enters (H through
   // cos q2, C through sin q2).
   const Eigen::Vector2d qd(qdot(0), qdot(1));
   Eigen::Matrix2d H;
   Eigen::Vector2d C;
+  // Sines and cosines from data's anchor near it (anchor_trig()), else from libm.
   if (p_.gravity.x() != 0.0 || p_.gravity.y() != 0.0) {
-    const LinkAngles a(Eigen::Vector2d(q(0), q(1)));
+    const LinkAngles a(detail::anchored_sincos(data, 0, q(0)), detail::anchored_sincos(data, 1, q(1)));
     H = planar_arm::inertia_from_cos(p_, a.c2);
     C = planar_arm::bias_at(p_, a, qd);
   } else {
-    // One load of q2 before both calls lets the compiler fuse them into one sincos (reading
-    // q(1) again after the first call, which it cannot see through, kept them apart), so
-    // one sincos replaces the two of LinkAngles.
-    const double q2 = q(1);
-    const double c2 = std::cos(q2);
-    const double s2 = std::sin(q2);
-    H = planar_arm::inertia_from_cos(p_, c2);
-    C = planar_arm::coriolis_at(p_, s2, qd);
+    const SinCos a2 = detail::anchored_sincos(data, 1, q(1));
+    H = planar_arm::inertia_from_cos(p_, a2.c);
+    C = planar_arm::coriolis_at(p_, a2.s, qd);
   }
   // qddot = H^-1 (tau - C) by the 2 x 2 inverse, H^-1 = [h22 -h12; -h12 h11] / det: one
   // division where a Cholesky solve chains two square roots and five divisions (the step's
@@ -240,6 +238,12 @@ void PlanarArm::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const 
   // One 2-wide store where the plant's RK4 reads qddot back 2 wide: two scalar stores could
   // not be forwarded to that load (a stall on the step's chain, four times per period).
   qddot.head<2>() = Eigen::Vector2d(a1, a2);
+}
+
+void PlanarArm::anchor_trig(const ConstVec& q, ModelData& data) const noexcept {
+  // forward_dynamics() reads q1's sine and cosine only with gravity.
+  if (p_.gravity.x() != 0.0 || p_.gravity.y() != 0.0) detail::set_anchor(data, 0, q(0));
+  detail::set_anchor(data, 1, q(1));
 }
 
 double PlanarArm::potential_energy(const ConstVec& q) const noexcept {

@@ -35,7 +35,10 @@ bool ClosedFormRk4Plant::advance_sized(Eigen::Ref<Eigen::VectorXd> y,
     };
     q_applied_ = q_applied;
     y_ = y;
-    for (int j = 0; j < substeps; ++j) rk4_step(f, t + j * h, h, y_, rk4_);
+    for (int j = 0; j < substeps; ++j) {
+      model_.anchor_trig(y_.head(n_), data_);  // the stages' sines and cosines near y's
+      rk4_step(f, t + j * h, h, y_, rk4_);
+    }
     y = y_;
     return y_.allFinite();
   } else {
@@ -50,7 +53,12 @@ bool ClosedFormRk4Plant::advance_sized(Eigen::Ref<Eigen::VectorXd> y,
     Eigen::Map<Vec> y_fixed(y.data());
     Vec state = y_fixed;
     BasicRk4Workspace<Vec> ws;
-    for (int j = 0; j < substeps; ++j) rk4_step(f, t + j * h, h, state, ws);
+    for (int j = 0; j < substeps; ++j) {
+      // The four stages sit within h qdot of the step's start: anchor their sines and
+      // cosines there (Model::anchor_trig), one libm call per angle per step.
+      model_.anchor_trig(state.template head<N>(), data_);
+      rk4_step(f, t + j * h, h, state, ws);
+    }
     y_fixed = state;
     return state.allFinite();
   }

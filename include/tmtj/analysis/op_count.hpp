@@ -257,7 +257,8 @@ std::vector<LawOpCount> count_all_law_ops(int n_max = kMaxCountedN);
 //      is formed once per row (w div, non-unit only); the L rows below the panel are
 //      updated by GEBP: L N (w + 1) mul and add, plus 4 floor(N / 4) add when L is odd
 //      (the kernel's single-row path sums two accumulators per column of its 4-column
-//      blocks). A fixed 1 x 1 right-hand side is a vector: 1 div (non-unit) only.
+//      blocks). A fixed 1 x 1 right-hand side is a vector: 1 div (non-unit) only. At fixed
+//      N = 2 LuSolver solves the N columns as N vsolves instead (lu_solver.hpp).
 //  - LU with partial pivoting (PartialPivLU, unblocked for N <= 16): column k = 0..N-1:
 //      N - k abs (pivot search), N - k - 1 div, (N - k - 1)^2 mul and add (rank-1 update);
 //      and the 1-norm kept for rcond(): N^2 abs, N(N-1) add.
@@ -384,6 +385,8 @@ inline OpCounts expected_law_ops(CountedLaw law, int n, GainPath gains, Sizing s
       for (int k = 0; k < 2; ++k) {
         if (sizing == Sizing::fixed && n == 1) {
           c.div += 1;
+        } else if (sizing == Sizing::fixed && n == 2) {
+          for (int col = 0; col < 2; ++col) detail::vsolve(c, N);  // column by column (LuSolver)
         } else {
           detail::trsm(c, N, false);
           detail::trsm(c, N, true);

@@ -85,8 +85,22 @@ class LuSolver {
   template <typename Rhs, typename Tmp, typename Dst>
   void transposed_steps(const Eigen::MatrixBase<Rhs>& b, Tmp&& t,
                         Eigen::MatrixBase<Dst>& x) const noexcept {
-    t = lu_.matrixLU().template triangularView<Eigen::Upper>().transpose().solve(b);
-    lu_.matrixLU().template triangularView<Eigen::UnitLower>().transpose().solveInPlace(t);
+    if constexpr (N == 2 && Rhs::ColsAtCompileTime != 1) {
+      // Column by column at N = 2: Eigen unrolls a fixed-size triangular solve of a vector
+      // but sends any matrix right-hand side to its blocked kernel (packing, panels), whose
+      // overhead is most of MB's task-space step at N = 2 (law/mb/fixed/2: 190 -> 143 ns
+      // in an A/B on the development VM). At N = 3 and 7 the same loop measured slower
+      // (333 -> 426 ns, 1.47 -> 2.7 us): each unrolled column divides by every pivot where
+      // the blocked kernel multiplies by their reciprocals, so larger N keep Eigen's kernel.
+      for (Eigen::Index j = 0; j < b.cols(); ++j) {
+        auto tj = t.col(j);
+        tj = lu_.matrixLU().template triangularView<Eigen::Upper>().transpose().solve(b.col(j));
+        lu_.matrixLU().template triangularView<Eigen::UnitLower>().transpose().solveInPlace(tj);
+      }
+    } else {
+      t = lu_.matrixLU().template triangularView<Eigen::Upper>().transpose().solve(b);
+      lu_.matrixLU().template triangularView<Eigen::UnitLower>().transpose().solveInPlace(t);
+    }
     x.derived() = lu_.permutationP().transpose() * t;
   }
 

@@ -80,9 +80,11 @@ class MobileArm final : public Model {
   /// One set of sines and cosines for x, J, Jdot qdot, H and C.
   void all_terms(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept override;
   /// Closed form: H and C from one set of sines and cosines, qddot by the 3 x 3 cofactor
-  /// inverse (one division). `data` is not used.
+  /// inverse (one division). Reads only data's anchor (anchor_trig()).
   void forward_dynamics(const ConstVec& q, const ConstVec& qdot, const ConstVec& tau,
                         ModelData& data, Eigen::Ref<Eigen::VectorXd> qddot) const noexcept override;
+  /// Anchors the joint angles forward_dynamics() reads.
+  void anchor_trig(const ConstVec& q, ModelData& data) const noexcept override;
   double potential_energy(const ConstVec& q) const noexcept override;
 
  private:

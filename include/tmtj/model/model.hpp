@@ -22,6 +22,8 @@
 #include <string_view>
 #include <vector>
 
+#include "tmtj/model/angle_increment.hpp"
+
 namespace tmtj {
 
 /// Backend-specific scratch a model may need (for example an engine's own data block).
@@ -37,10 +39,32 @@ struct ModelData {
   Eigen::VectorXd jdot_qdot;  ///< (m x 1) Jdot(q, qdot) qdot
   Eigen::MatrixXd H;          ///< (n x n) joint-space inertia, symmetric positive definite
   Eigen::VectorXd C;          ///< (n x 1) Coriolis + centripetal + gravity generalized forces
+  /// The trigonometric anchor (`Model::anchor_trig()`): (n x 1) joint angles q_a and their
+  /// sines and cosines. forward_dynamics() of the closed-form models takes sin and cos of a
+  /// joint within 1/16 rad of its q_a by angle addition from them (angle_increment.hpp)
+  /// instead of a libm call. A NaN q_a entry (make_data()'s value) means no anchor there.
+  Eigen::VectorXd anchor_q, anchor_sin, anchor_cos;
   std::unique_ptr<ModelScratch> scratch;  ///< backend scratch, or null
 };
 
 namespace detail {
+/// sin and cos of joint i at angle qi: from data's anchor (angle_increment.hpp) when data has
+/// one sized for joint i and qi is within 1/16 rad of it, else from libm.
+inline SinCos anchored_sincos(const ModelData& data, Eigen::Index i, double qi) noexcept {
+  if (i >= data.anchor_q.size() || i >= data.anchor_sin.size() || i >= data.anchor_cos.size())
+    return {std::sin(qi), std::cos(qi)};
+  return sincos_near(qi, data.anchor_q(i), data.anchor_sin(i), data.anchor_cos(i));
+}
+
+/// Sets data's anchor for joint i at angle qi (libm's sin and cos), if data is sized for it.
+inline void set_anchor(ModelData& data, Eigen::Index i, double qi) noexcept {
+  if (i >= data.anchor_q.size() || i >= data.anchor_sin.size() || i >= data.anchor_cos.size())
+    return;
+  data.anchor_q(i) = qi;
+  data.anchor_sin(i) = std::sin(qi);
+  data.anchor_cos(i) = std::cos(qi);
+}
+
 /// data.x = x ((K x 1)) and data.J = J ((K x K)) through fixed-size views where data has those
 /// sizes (make_data()), else by resizing copies. A caller reads them back as packets, which
 /// element-wise stores of a run-time-sized copy could not forward from the store buffer.
@@ -104,6 +128,13 @@ class Model {
   /// cheaper closed form override it (PlanarArm). noexcept, allocation-free.
   virtual void forward_dynamics(const ConstVec& q, const ConstVec& qdot, const ConstVec& tau,
                                 ModelData& data, Eigen::Ref<Eigen::VectorXd> qddot) const noexcept;
+  /// Stores in data's anchor the sines and cosines at q ((n x 1)) of the joint angles
+  /// forward_dynamics() reads, so that its calls at configurations near q (an integrator's
+  /// stages within one step) form them by angle addition. The results of forward_dynamics()
+  /// then depend on (q, the anchor): within 2 ulp of libm's sines and cosines, and the same
+  /// bits as without an anchor at q itself. Default: no anchor (entries stay NaN), for
+  /// models whose forward dynamics has no such shortcut. noexcept, allocation-free.
+  virtual void anchor_trig(const ConstVec& q, ModelData& data) const noexcept;
   /// Potential energy V(q) in J (gravity only; zero without gravity). C(q, 0) = dV/dq.
   virtual double potential_energy(const ConstVec& q) const noexcept = 0;
 

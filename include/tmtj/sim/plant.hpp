@@ -42,7 +42,9 @@ class Plant {
 
 /// Classical RK4 of the closed-form dynamics H(q) qddot + C(q, qdot) = Q_a of a `Model`,
 /// qddot from `Model::forward_dynamics` (a Cholesky solve by default; H is symmetric positive
-/// definite), the energy integral E an extra state of the same RK4 steps. For 2 and 3 joints
+/// definite), the energy integral E an extra state of the same RK4 steps. Each step first
+/// anchors the model's sines and cosines at its start (`Model::anchor_trig`), so that the
+/// closed-form models form the later stages' by angle addition. For 2 and 3 joints
 /// the state and the RK4 stages are fixed-size (on the stack, no run-time-size loops). The
 /// model must outlive the plant.
 class ClosedFormRk4Plant final : public Plant {
