@@ -9,7 +9,7 @@
 /// where the first omitted terms are below 2^-80 (far under half an ulp of the result); any
 /// other d, and a NaN anchor, take libm's sincos. Why: within one RK4 step the plant's
 /// stages sit within qdot dt of the step's start, and libm's sincos (about 60 cycles, on the
-/// stage's critical path) is most of a stage; the series is about a third of that.
+/// stage's critical path) is most of a stage; the series' chain is about half of that.
 ///
 /// Accuracy: an absolute error of a few 1e-17 beside libm's (tests/test_model.cpp bounds it
 /// by 2^-52 over the whole range of d), as for the angle addition the models already use for

@@ -131,8 +131,8 @@ class Model {
   /// Stores in data's anchor the sines and cosines at q ((n x 1)) of the joint angles
   /// forward_dynamics() reads, so that its calls at configurations near q (an integrator's
   /// stages within one step) form them by angle addition. The results of forward_dynamics()
-  /// then depend on (q, the anchor): within 2 ulp of libm's sines and cosines, and the same
-  /// bits as without an anchor at q itself. Default: no anchor (entries stay NaN), for
+  /// then depend on (q, the anchor): sines and cosines within 2^-52 of libm's (absolute),
+  /// and the same bits as without an anchor at q itself. Default: no anchor (entries stay NaN), for
   /// models whose forward dynamics has no such shortcut. noexcept, allocation-free.
   virtual void anchor_trig(const ConstVec& q, ModelData& data) const noexcept;
   /// Potential energy V(q) in J (gravity only; zero without gravity). C(q, 0) = dV/dq.
