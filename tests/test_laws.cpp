@@ -1088,8 +1088,13 @@ TEST(MbLaw, HandValuesBothFormsFixedAndDynamic) {
     din.xddot_des = h.xddot_des;
     auto dout = dyn.make_output();
     ASSERT_EQ(dyn.update(din, dout), Status::Ok);
-    EXPECT_TRUE(near(dout.Q, out.Q, 1e-15));
-    EXPECT_TRUE(near(dout.F, out.F, 1e-15));
+    // Joint space: the same arithmetic at both sizes. Task space: at fixed N = 2 LuSolver
+    // solves the two matrix right-hand sides column by column (a division per pivot), the
+    // dynamic size with Eigen's blocked kernel (a product by each pivot's reciprocal), so
+    // the two agree to rounding, not bit for bit (5.9e-15 relative measured with FMA).
+    const double tol = form == MbLaw<2, 2>::Form::task_space ? 1e-13 : 1e-15;
+    EXPECT_TRUE(near(dout.Q, out.Q, tol));
+    EXPECT_TRUE(near(dout.F, out.F, tol));
   }
 }
 
