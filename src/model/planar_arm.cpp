@@ -43,6 +43,12 @@ void require_within(const char* field, double lc, const char* l_field, double l)
 }
 
 /// sin and cos of the two link angles q1 and q1 + q2, and of the elbow angle q2.
+/// Whether gravity acts in the plane: only then do H and C read q1 (forward_dynamics(),
+/// anchor_trig()).
+bool has_gravity(const PlanarArmParams& p) noexcept {
+  return p.gravity.x() != 0.0 || p.gravity.y() != 0.0;
+}
+
 struct LinkAngles {
   double c1, s1, c2, s2, c12, s12;
 
@@ -216,7 +222,7 @@ void PlanarArm::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const 
   Eigen::Matrix2d H;
   Eigen::Vector2d C;
   // Sines and cosines from data's anchor near it (anchor_trig()), else from libm.
-  if (p_.gravity.x() != 0.0 || p_.gravity.y() != 0.0) {
+  if (has_gravity(p_)) {
     const LinkAngles a(detail::anchored_sincos(data, 0, q(0)), detail::anchored_sincos(data, 1, q(1)));
     H = planar_arm::inertia_from_cos(p_, a.c2);
     C = planar_arm::bias_at(p_, a, qd);
@@ -242,7 +248,7 @@ void PlanarArm::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const 
 
 void PlanarArm::anchor_trig(const ConstVec& q, ModelData& data) const noexcept {
   // forward_dynamics() reads q1's sine and cosine only with gravity.
-  if (p_.gravity.x() != 0.0 || p_.gravity.y() != 0.0) detail::set_anchor(data, 0, q(0));
+  if (has_gravity(p_)) detail::set_anchor(data, 0, q(0));
   detail::set_anchor(data, 1, q(1));
 }
 
