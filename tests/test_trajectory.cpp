@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -84,6 +86,72 @@ TEST(Trajectory, EvaluateWritesIntoVectorSegments) {
   EXPECT_NEAR(buf(1), 1.0, 1e-15);
   EXPECT_NEAR(buf(3), -0.5, 1e-15);
   EXPECT_NEAR(buf(6), -1.0, 1e-15);
+}
+
+/// Eq 11.24 and its chain rule in long double (64-bit mantissa) at phase (phi, phidot,
+/// phiddot): the reference for PerturbedCircle's one-sincos evaluation.
+void circle_reference(const PerturbedCircleParams& p, const tmtj::PhaseValue& ph, long double x[2],
+                      long double xd[2], long double xdd[2]) {
+  const long double phi = ph.phi, k = p.harmonic, R = p.radius, a = p.ripple;
+  const long double c = std::cos(phi + static_cast<long double>(p.phase0));
+  const long double s = std::sin(phi + static_cast<long double>(p.phase0));
+  const long double ck = std::cos(k * phi), sk = std::sin(k * phi);  // k phi exact for |k| <= 16
+  const long double f[2] = {R * c + a * sk + p.centre.x(), R * s + a * sk + p.centre.y()};
+  const long double df[2] = {-R * s + a * k * ck, R * c + a * k * ck};
+  const long double ddf[2] = {-R * c - a * k * k * sk, -R * s - a * k * k * sk};
+  const long double v = ph.phidot, acc = ph.phiddot;
+  for (int i = 0; i < 2; ++i) {
+    x[i] = f[i];
+    xd[i] = df[i] * v;
+    xdd[i] = ddf[i] * v * v + df[i] * acc;
+  }
+}
+
+// PerturbedCircle forms sin(phi + phi0) by rotating phi's sine and cosine through phi0, and
+// sin(k phi) for an integer |k| <= 16 as a power of cos phi + i sin phi: against eq 11.24 in
+// long double, x, xdot and xddot are within (4 + |k|) ulp of their scale for integer and
+// non-integer k (libm's sin(k phi) there), positive and negative, over a phase up to 300 rad.
+TEST(Trajectory, CircleOneSincosMatchesLongDoubleReference) {
+  double worst = 0.0;
+  for (double k : {5.0, 0.0, 1.0, -1.0, 2.0, -5.0, 7.0, 16.0, -16.0, 17.0, 2.5, -3.5}) {
+    PerturbedCircleParams p;
+    p.harmonic = k;
+    p.phase0 = -0.3;
+    p.centre = Eigen::Vector2d(0.2, -0.4);
+    PhaseParams ph = make_phase(Kind::rising, Reading::integrated);
+    ph.w = 3.0;
+    ph.w_final = 15.0;
+    const PerturbedCircle circle(p, ph);
+    Eigen::VectorXd x(2), xd(2), xdd(2);
+    for (double t = 0.0; t <= 20.0; t += 0.0137) {
+      circle.evaluate(t, x, xd, xdd);
+      const tmtj::PhaseValue v = evaluate_phase(ph, t);
+      long double rx[2], rxd[2], rxdd[2];
+      circle_reference(p, v, rx, rxd, rxdd);
+      // Each entry's scale: the size of the terms it sums (R + |a| |k|^j, times the rates).
+      const double ak = std::abs(p.ripple) * std::max(1.0, std::abs(k));
+      const double scale_x = p.radius + std::abs(p.ripple) + 1.0;
+      const double scale_xd = (p.radius + ak) * std::abs(v.phidot);
+      const double scale_xdd = (p.radius + ak * std::max(1.0, std::abs(k))) * v.phidot * v.phidot +
+                               (p.radius + ak) * std::abs(v.phiddot);
+      // The power multiplies the angle error of cos phi + i sin phi (half an ulp) by |k|;
+      // libm's path rounds k phi itself (half an ulp of |k phi|).
+      const bool power = k == std::trunc(k) && std::abs(k) <= PerturbedCircle::kMaxPowerHarmonic;
+      const double tol = 2.2e-16 * (4.0 + std::abs(k) + (power ? 0.0 : std::abs(k * v.phi)));
+      for (int i = 0; i < 2; ++i) {
+        const double ex = std::abs(static_cast<double>(x(i) - rx[i])) / scale_x;
+        const double exd = std::abs(static_cast<double>(xd(i) - rxd[i])) / scale_xd;
+        const double exdd = std::abs(static_cast<double>(xdd(i) - rxdd[i])) / scale_xdd;
+        if (power) worst = std::max({worst, ex, exd, exdd});
+        ASSERT_LE(ex, tol) << "k = " << k << " t = " << t << " x(" << i << ")";
+        ASSERT_LE(exd, tol) << "k = " << k << " t = " << t << " xdot(" << i << ")";
+        ASSERT_LE(exdd, tol) << "k = " << k << " t = " << t << " xddot(" << i << ")";
+      }
+    }
+  }
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", worst);
+  RecordProperty("worst_relative_error_power", text);
 }
 
 TEST(Phase, ConstantIsLinearAndIgnoresReading) {

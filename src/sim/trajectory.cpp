@@ -75,17 +75,55 @@ PerturbedCircle::PerturbedCircle(const PerturbedCircleParams& path, const PhaseP
     : path_(path), phase_(phase) {
   path_.validate();
   phase_.validate();
+  cos_phase0_ = std::cos(path_.phase0);
+  sin_phase0_ = std::sin(path_.phase0);
+  const double k = path_.harmonic;
+  power_used_ = k == std::trunc(k) && std::abs(k) <= kMaxPowerHarmonic;
+  power_ = power_used_ ? static_cast<int>(std::abs(k)) : 0;
 }
+
+namespace {
+
+/// (c + i s)^p for p >= 0 by squaring: (cos p phi, sin p phi) when (c, s) = (cos phi, sin phi).
+EIGEN_ALWAYS_INLINE void rotation_power(double c, double s, int p, double& cp, double& sp) noexcept {
+  double rc = 1.0, rs = 0.0;  // the product so far
+  while (p > 0) {
+    if (p & 1) {
+      const double nc = rc * c - rs * s;
+      rs = rs * c + rc * s;
+      rc = nc;
+    }
+    p >>= 1;
+    if (p > 0) {
+      const double nc = c * c - s * s;
+      s = 2.0 * c * s;
+      c = nc;
+    }
+  }
+  cp = rc;
+  sp = rs;
+}
+
+}  // namespace
 
 void PerturbedCircle::evaluate(double t, Vec x, Vec xdot, Vec xddot) const noexcept {
   const PhaseValue ph = evaluate_phase(phase_, t);
   const double R = path_.radius;
   const double a = path_.ripple;
   const double k = path_.harmonic;
-  const double c = std::cos(ph.phi + path_.phase0);
-  const double s = std::sin(ph.phi + path_.phase0);
-  const double ck = std::cos(k * ph.phi);
-  const double sk = std::sin(k * ph.phi);
+  // One sincos, of phi; phi + phi0 by rotating through phi0, k phi as a power (see the class).
+  const double c_phi = std::cos(ph.phi);
+  const double s_phi = std::sin(ph.phi);
+  const double c = c_phi * cos_phase0_ - s_phi * sin_phase0_;
+  const double s = s_phi * cos_phase0_ + c_phi * sin_phase0_;
+  double ck, sk;
+  if (power_used_) {
+    rotation_power(c_phi, s_phi, power_, ck, sk);
+    if (k < 0.0) sk = -sk;  // sin(-|k| phi) = -sin(|k| phi)
+  } else {
+    ck = std::cos(k * ph.phi);
+    sk = std::sin(k * ph.phi);
+  }
 
   // f(phi), f'(phi), f''(phi) of eq 11.24; the ripple a sin(k phi) is common to both axes
   const double fx = R * c + a * sk + path_.centre.x();

@@ -85,6 +85,8 @@ class LuSolver {
   template <typename Rhs, typename Tmp, typename Dst>
   void transposed_steps(const Eigen::MatrixBase<Rhs>& b, Tmp&& t,
                         Eigen::MatrixBase<Dst>& x) const noexcept {
+    const auto upper_t = lu_.matrixLU().template triangularView<Eigen::Upper>().transpose();
+    const auto unit_lower_t = lu_.matrixLU().template triangularView<Eigen::UnitLower>().transpose();
     if constexpr (N == 2 && Rhs::ColsAtCompileTime != 1) {
       // Column by column at N = 2: Eigen unrolls a fixed-size triangular solve of a vector
       // but sends any matrix right-hand side to its blocked kernel (packing, panels), whose
@@ -94,12 +96,12 @@ class LuSolver {
       // the blocked kernel multiplies by their reciprocals, so larger N keep Eigen's kernel.
       for (Eigen::Index j = 0; j < b.cols(); ++j) {
         auto tj = t.col(j);
-        tj = lu_.matrixLU().template triangularView<Eigen::Upper>().transpose().solve(b.col(j));
-        lu_.matrixLU().template triangularView<Eigen::UnitLower>().transpose().solveInPlace(tj);
+        tj = upper_t.solve(b.col(j));
+        unit_lower_t.solveInPlace(tj);
       }
     } else {
-      t = lu_.matrixLU().template triangularView<Eigen::Upper>().transpose().solve(b);
-      lu_.matrixLU().template triangularView<Eigen::UnitLower>().transpose().solveInPlace(t);
+      t = upper_t.solve(b);
+      unit_lower_t.solveInPlace(t);
     }
     x.derived() = lu_.permutationP().transpose() * t;
   }

@@ -48,18 +48,21 @@ struct ModelData {
 };
 
 namespace detail {
+/// Whether data's three anchor fields have an entry for joint i (make_data() sizes them).
+inline bool has_anchor_slot(const ModelData& data, Eigen::Index i) noexcept {
+  return i < data.anchor_q.size() && i < data.anchor_sin.size() && i < data.anchor_cos.size();
+}
+
 /// sin and cos of joint i at angle qi: from data's anchor (angle_increment.hpp) when data has
 /// one sized for joint i and qi is within 1/16 rad of it, else from libm.
 inline SinCos anchored_sincos(const ModelData& data, Eigen::Index i, double qi) noexcept {
-  if (i >= data.anchor_q.size() || i >= data.anchor_sin.size() || i >= data.anchor_cos.size())
-    return {std::sin(qi), std::cos(qi)};
+  if (!has_anchor_slot(data, i)) return {std::sin(qi), std::cos(qi)};
   return sincos_near(qi, data.anchor_q(i), data.anchor_sin(i), data.anchor_cos(i));
 }
 
 /// Sets data's anchor for joint i at angle qi (libm's sin and cos), if data is sized for it.
 inline void set_anchor(ModelData& data, Eigen::Index i, double qi) noexcept {
-  if (i >= data.anchor_q.size() || i >= data.anchor_sin.size() || i >= data.anchor_cos.size())
-    return;
+  if (!has_anchor_slot(data, i)) return;
   data.anchor_q(i) = qi;
   data.anchor_sin(i) = std::sin(qi);
   data.anchor_cos(i) = std::cos(qi);

@@ -61,8 +61,17 @@ struct PerturbedCircleParams {
   void validate() const;
 };
 
+/// One libm sincos per evaluation, of phi: the sine and cosine of phi + phi0 follow by a
+/// rotation through phi0 (its sine and cosine kept from construction), and those of k phi, for
+/// an integer k with |k| <= kMaxPowerHarmonic (the chapter's k = 5), as the k-th power of
+/// cos phi + i sin phi by squaring. Each is within a few ulp of the true value (tests check
+/// 1e-15 against long-double references); any other k takes libm's sin and cos of k phi.
 class PerturbedCircle final : public Trajectory {
  public:
+  /// The largest |k| whose sine and cosine of k phi come from a power (about log2 |k| + 1
+  /// complex products, each adding an ulp or two).
+  static constexpr double kMaxPowerHarmonic = 16.0;
+
   PerturbedCircle(const PerturbedCircleParams& path, const PhaseParams& phase);
   Eigen::Index dim() const noexcept override { return 2; }
   void evaluate(double t, Vec x, Vec xdot, Vec xddot) const noexcept override;
@@ -70,6 +79,10 @@ class PerturbedCircle final : public Trajectory {
  private:
   PerturbedCircleParams path_;
   PhaseParams phase_;
+  double cos_phase0_ = 1.0;  ///< cos phi0
+  double sin_phase0_ = 0.0;  ///< sin phi0
+  int power_ = 0;            ///< |k| when k phi's sine and cosine come from a power, else 0
+  bool power_used_ = false;  ///< whether they do (k an integer, |k| <= kMaxPowerHarmonic)
 };
 
 /// Eq 11.25, the ellipse with a swinging end-effector angle of the mobile base (m = 3):
