@@ -233,16 +233,29 @@ void MobileArm::all_terms(const ConstVec& q, const ConstVec& qdot, ModelData& da
 void MobileArm::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const ConstVec& tau,
                                  ModelData& data, Eigen::Ref<Eigen::VectorXd> qddot) const noexcept {
   // H and C from one set of sines and cosines (from data's anchor near it, anchor_trig(),
-  // else from libm), then qddot = H^-1 (tau - C) by Eigen's 3 x 3 cofactor inverse: one
-  // division on the critical path, where a Cholesky solve chains three square roots and six
-  // divisions. H is positive definite (the kinetic energy of a system of positive masses),
-  // and well conditioned for the chapter's parameters.
+  // else from libm), then qddot = adj(H) (tau - C) / det H: one division, where a Cholesky
+  // solve chains three square roots and six divisions. adj(H) r is formed beside det H and
+  // its reciprocal, so one multiply follows the division on the step's critical path (an
+  // explicit inverse would multiply adj(H) by it first, then r). H is symmetric positive
+  // definite (the kinetic energy of a system of positive masses), so adj(H) is symmetric:
+  // six cofactors; and it is well conditioned for the chapter's parameters.
   const LinkAngles a(detail::anchored_sincos(data, 1, q(1)), detail::anchored_sincos(data, 2, q(2)));
   const Eigen::Matrix3d H = mobile_arm::inertia_at(p_, a);
   const Eigen::Vector3d r =
       Eigen::Vector3d(tau(0), tau(1), tau(2)) -
       mobile_arm::bias_at(p_, a, Eigen::Vector3d(qdot(0), qdot(1), qdot(2)));
-  qddot = H.inverse() * r;
+  const double h11 = H(0, 0), h12 = H(0, 1), h13 = H(0, 2), h22 = H(1, 1), h23 = H(1, 2),
+               h33 = H(2, 2);
+  const double c11 = h22 * h33 - h23 * h23, c12 = h13 * h23 - h12 * h33,
+               c13 = h12 * h23 - h13 * h22, c22 = h11 * h33 - h13 * h13,
+               c23 = h12 * h13 - h11 * h23, c33 = h11 * h22 - h12 * h12;
+  const double inv_det = 1.0 / (h11 * c11 + h12 * c12 + h13 * c13);
+  const Eigen::Vector3d adj_r(c11 * r(0) + c12 * r(1) + c13 * r(2),
+                              c12 * r(0) + c22 * r(1) + c23 * r(2),
+                              c13 * r(0) + c23 * r(1) + c33 * r(2));
+  // Through a fixed-size block: a run-time-sized assignment is copied by three memcpy calls
+  // (head, packets, tail), and the plant's RK4 reads qddot straight back.
+  qddot.head<3>() = adj_r * inv_det;
 }
 
 void MobileArm::anchor_trig(const ConstVec& q, ModelData& data) const noexcept {
