@@ -64,12 +64,15 @@ struct PerturbedCircleParams {
 /// One libm sincos per evaluation, of phi: the sine and cosine of phi + phi0 follow by a
 /// rotation through phi0 (its sine and cosine kept from construction), and those of k phi, for
 /// an integer k with |k| <= kMaxPowerHarmonic (the chapter's k = 5), as the k-th power of
-/// cos phi + i sin phi by squaring. Each is within a few ulp of the true value (tests check
-/// 1e-15 against long-double references); any other k takes libm's sin and cos of k phi.
+/// cos phi + i sin phi by squaring; any other k takes libm's sin and cos of k phi. Against
+/// eq 11.24 in long double, x, xdot and xddot are within (4 + |k|) ulp of their scale
+/// (tests/test_trajectory.cpp); libm's sin(k phi) would first round k phi, an error that
+/// grows with |k phi|, where the power's grows with |k| only.
 class PerturbedCircle final : public Trajectory {
  public:
-  /// The largest |k| whose sine and cosine of k phi come from a power (about log2 |k| + 1
-  /// complex products, each adding an ulp or two).
+  /// The largest |k| whose sine and cosine of k phi come from a power (2 log2 |k| + 1 complex
+  /// products at most; the power multiplies the half-ulp angle error of cos phi + i sin phi
+  /// by |k|).
   static constexpr double kMaxPowerHarmonic = 16.0;
 
   PerturbedCircle(const PerturbedCircleParams& path, const PhaseParams& phase);
