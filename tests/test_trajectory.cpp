@@ -95,7 +95,7 @@ void circle_reference(const PerturbedCircleParams& p, const tmtj::PhaseValue& ph
   const long double phi = ph.phi, k = p.harmonic, R = p.radius, a = p.ripple;
   const long double c = std::cos(phi + static_cast<long double>(p.phase0));
   const long double s = std::sin(phi + static_cast<long double>(p.phase0));
-  const long double ck = std::cos(k * phi), sk = std::sin(k * phi);  // k phi exact for |k| <= 16
+  const long double ck = std::cos(k * phi), sk = std::sin(k * phi);  // k phi exact: k has at most 5 significant bits
   const long double f[2] = {R * c + a * sk + p.centre.x(), R * s + a * sk + p.centre.y()};
   const long double df[2] = {-R * s + a * k * ck, R * c + a * k * ck};
   const long double ddf[2] = {-R * c - a * k * k * sk, -R * s - a * k * k * sk};

@@ -42,13 +42,13 @@ void require_within(const char* field, double lc, const char* l_field, double l)
     reject(field, lc, std::string("must be in [0, ") + l_field + " = " + format_value(l) + "]");
 }
 
-/// sin and cos of the two link angles q1 and q1 + q2, and of the elbow angle q2.
 /// Whether gravity acts in the plane: only then do H and C read q1 (forward_dynamics(),
 /// anchor_trig()).
 bool has_gravity(const PlanarArmParams& p) noexcept {
   return p.gravity.x() != 0.0 || p.gravity.y() != 0.0;
 }
 
+/// sin and cos of the two link angles q1 and q1 + q2, and of the elbow angle q2.
 struct LinkAngles {
   double c1, s1, c2, s2, c12, s12;
 

@@ -78,8 +78,7 @@ PerturbedCircle::PerturbedCircle(const PerturbedCircleParams& path, const PhaseP
   cos_phase0_ = std::cos(path_.phase0);
   sin_phase0_ = std::sin(path_.phase0);
   const double k = path_.harmonic;
-  power_used_ = k == std::trunc(k) && std::abs(k) <= kMaxPowerHarmonic;
-  power_ = power_used_ ? static_cast<int>(std::abs(k)) : 0;
+  if (k == std::trunc(k) && std::abs(k) <= kMaxPowerHarmonic) power_ = static_cast<int>(std::abs(k));
 }
 
 namespace {
@@ -117,7 +116,7 @@ void PerturbedCircle::evaluate(double t, Vec x, Vec xdot, Vec xddot) const noexc
   const double c = c_phi * cos_phase0_ - s_phi * sin_phase0_;
   const double s = s_phi * cos_phase0_ + c_phi * sin_phase0_;
   double ck, sk;
-  if (power_used_) {
+  if (power_ >= 0) {
     rotation_power(c_phi, s_phi, power_, ck, sk);
     if (k < 0.0) sk = -sk;  // sin(-|k| phi) = -sin(|k| phi)
   } else {

@@ -84,8 +84,8 @@ class PerturbedCircle final : public Trajectory {
   PhaseParams phase_;
   double cos_phase0_ = 1.0;  ///< cos phi0
   double sin_phase0_ = 0.0;  ///< sin phi0
-  int power_ = 0;            ///< |k| when k phi's sine and cosine come from a power, else 0
-  bool power_used_ = false;  ///< whether they do (k an integer, |k| <= kMaxPowerHarmonic)
+  int power_ = -1;  ///< |k| when k phi's sine and cosine come from a power (k an integer,
+                    ///< |k| <= kMaxPowerHarmonic), else -1
 };
 
 /// Eq 11.25, the ellipse with a swinging end-effector angle of the mobile base (m = 3):
