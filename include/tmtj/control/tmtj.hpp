@@ -142,8 +142,11 @@ class TmtjLaw {
       kt.setZero();
       return detail::safe_output(out, Status::NonFiniteOutput);
     }
-    if (params_.filter) filter_.advance(k, y);
+    // F_prev is stored before the filter's state: stored after it, F would be read back from
+    // out.F (the compiler cannot tell that the state's stores leave out.F alone), one more
+    // store-to-load round trip on the chain from this step's F to the next step's.
     detail::assign_split(f_prev_, out.F.array());
+    if (params_.filter) filter_.advance(k, y);
     return Status::Ok;
   }
 
