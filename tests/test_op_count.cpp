@@ -135,7 +135,8 @@ TEST(LawCounts, ClosedFormsBesideTheChapter) {
     EXPECT_EQ(law(CountedLaw::mtj, GainPath::diagonal).mul, N * N + 5 * N);
     EXPECT_EQ(law(CountedLaw::mtj, GainPath::diagonal).add, N * N + 2 * N);
     // TMTJ: N^2 + 10N / N^2 + 5N, N div, N exp, N sqrt, no pow (s = 1.5); at N <= 2 the
-    // regrouped a^1.5 (tmtj.hpp's neg_ratio_to_s) adds 2N mul, N sqrt and N abs.
+    // regrouped a^1.5 (tmtj.hpp's neg_ratio_to_s) adds 2N mul, N sqrt and 3N abs (2N of them
+    // its range check's).
     const OpCounts t = law(CountedLaw::tmtj, GainPath::diagonal);
     const std::int64_t regrouped = N <= 2 ? N : 0;
     EXPECT_EQ(t.mul, N * N + 10 * N + 2 * regrouped);
@@ -143,7 +144,7 @@ TEST(LawCounts, ClosedFormsBesideTheChapter) {
     EXPECT_EQ(t.div, N);
     EXPECT_EQ(t.exp, N);
     EXPECT_EQ(t.sqrt, N + regrouped);
-    EXPECT_EQ(t.abs, N + regrouped);
+    EXPECT_EQ(t.abs, N + 3 * regrouped);
     EXPECT_EQ(t.pow, 0);
     // MB joint space: s2 + 3N^2 mul, below the chapter's 2N^3 + 7N^2.
     const std::int64_t s2 = (N - 1) * N * (2 * N - 1) / 6;

@@ -371,11 +371,12 @@ inline OpCounts expected_law_ops(CountedLaw law, int n, GainPath gains, Sizing s
       c.add += 5 * N;
       // Up to TmtjLaw's kRegroupMaxAxes axes a^1.5 = (c^1.5 / F_prev^2) sqrt|F_prev|,
       // c = |u| (1/r): per axis 1 abs, 1 mul (c); 1 sqrt, 1 mul (c^1.5); 1 mul (F_prev^2),
-      // 1 div; 1 abs, 1 sqrt, 1 mul: 2 mul, 1 sqrt, 1 abs more than the direct form.
+      // 1 div; 1 abs, 1 sqrt, 1 mul; and the range check's smallest and largest |F_prev|,
+      // 2 abs: 2 mul, 1 sqrt, 3 abs more than the direct form.
       if (n <= TmtjLaw<>::kRegroupMaxAxes) {
         c.mul += 2 * N;
         c.sqrt += N;
-        c.abs += N;
+        c.abs += 3 * N;
       }
       break;
     case CountedLaw::mb_task_space:

@@ -171,10 +171,12 @@ class TmtjLaw {
   template <typename U, typename W>
   EIGEN_ALWAYS_INLINE bool neg_ratio_to_s(const Eigen::MatrixBase<U>& u, W& work) noexcept {
     if (power_ == Power::three_halves_regrouped) {
-      // 2^-511 <= |F_prev| <= 2^511 (comparisons only): F_prev^2 in [2^-1022, 2^1022].
-      const Scalar lo(0x1p-511), hi(0x1p511), neg_lo(-0x1p-511), neg_hi(-0x1p511);
+      // 2^-511 <= |F_prev| <= 2^511: F_prev^2 in [2^-1022, 2^1022]. Checked on the smallest
+      // and the largest |F_prev| (two vector reductions, two branches), not entry by entry
+      // against both bounds (four compare-and-branch per axis). In double the three |F_prev|
+      // below are one and-mask (the counter tallies each: docs/op-counts.md).
       const auto f = f_prev_.array();
-      if ((((f >= lo) && (f <= hi)) || ((f <= neg_lo) && (f >= neg_hi))).all()) {
+      if (f.abs().minCoeff() >= Scalar(0x1p-511) && f.abs().maxCoeff() <= Scalar(0x1p511)) {
         detail::assign_split(work, u.array().abs() * inv_r_);  // c
         detail::assign_split(work, (-(work.array() * work.array().sqrt()) / f.square()) * f.abs().sqrt());
         return true;
