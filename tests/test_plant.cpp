@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/QR>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -17,6 +18,7 @@
 
 #include "tmtj/control/controller.hpp"
 #include "tmtj/control/joint_terms.hpp"
+#include "tmtj/model/angle_increment.hpp"
 #include "tmtj/model/mobile_arm.hpp"
 #include "tmtj/model/planar_arm.hpp"
 #include "tmtj/sim/plant.hpp"
@@ -212,6 +214,54 @@ TEST(Plant, ClosedFormPlantOneStepIsRk4OfTheModel) {
   VectorXd y = y0;
   ASSERT_TRUE(plant.advance(y, Q, 0.0, h, 1));
   EXPECT_LT((y - expected).cwiseAbs().maxCoeff(), 1e-14);
+}
+
+TEST(Plant, ClosedFormPlantKeepsItsAnchorAcrossStepsWithinRounding) {
+  // The plant keeps its trigonometric anchor from step to step while the angles stay near it
+  // and sets it anew only when a step would leave the series' range (plant.cpp): 400 steps
+  // against a hand-rolled RK4 on libm's sines and cosines (a ModelData without anchor
+  // fields), under a constant command that spins the arm up until a step moves the angles
+  // by more than the range (1/16 rad). Each model's anchored joints move by several rad.
+  tmtj::PlanarArmParams gravity;
+  gravity.gravity = Eigen::Vector2d(0.0, -9.81);
+  const tmtj::PlanarArm planar, vertical(gravity);
+  const tmtj::MobileArm mobile;
+  for (const tmtj::Model* m : {static_cast<const tmtj::Model*>(&planar),
+                               static_cast<const tmtj::Model*>(&vertical),
+                               static_cast<const tmtj::Model*>(&mobile)}) {
+    SCOPED_TRACE(std::string(m->name()) + (m == &vertical ? " with gravity" : ""));
+    const Index n = m->dof();
+    tmtj::ClosedFormRk4Plant plant(*m);
+    tmtj::ModelData bare;  // no anchor fields: libm at every stage
+    bare.H.resize(n, n);
+    bare.C.resize(n);
+    const VectorXd Q = VectorXd::LinSpaced(n, 3.0, -1.0);
+    auto f = [&](const VectorXd& y) {
+      VectorXd dy(2 * n + 1);
+      dy.head(n) = y.segment(n, n);
+      m->forward_dynamics(y.head(n), y.segment(n, n), Q, bare, dy.segment(n, n));
+      dy(2 * n) = (Q.array() * y.segment(n, n).array()).abs().sum();
+      return dy;
+    };
+    VectorXd y0 = VectorXd::Zero(2 * n + 1);
+    y0.head(n) = VectorXd::LinSpaced(n, 0.3, 1.1);
+    y0.segment(n, n) = VectorXd::LinSpaced(n, 0.5, -0.7);
+    const double h = 0.01;
+    VectorXd expected = y0, y = y0;
+    double largest_step = 0.0;
+    for (int k = 0; k < 400; ++k) {
+      const VectorXd k1 = f(expected), k2 = f(expected + 0.5 * h * k1),
+                     k3 = f(expected + 0.5 * h * k2), k4 = f(expected + h * k3);
+      const VectorXd next = expected + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+      largest_step = std::max(largest_step, (next - expected).head(n).cwiseAbs().maxCoeff());
+      expected = next;
+      ASSERT_TRUE(plant.advance(y, Q, k * h, h, 1)) << "step " << k;
+      const double scale = 1.0 + expected.cwiseAbs().maxCoeff();
+      ASSERT_LE((y - expected).cwiseAbs().maxCoeff(), 1e-12 * scale) << "step " << k;
+    }
+    EXPECT_GT(largest_step, tmtj::kMaxAngleIncrement);  // the fallback to libm was reached
+    EXPECT_GT((expected - y0).head(n).cwiseAbs().maxCoeff(), 2.0);  // many anchors set
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -3,9 +3,36 @@
 
 #include "tmtj/sim/plant.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
+#include "tmtj/model/angle_increment.hpp"
+
 namespace tmtj {
+
+namespace {
+
+/// Whether data holds an anchor and every anchored angle, from q to its Euler prediction
+/// q + h qdot at the step's end, stays within the series' range of it: then the step's
+/// stages take their sines and cosines from it without a new libm call. (A stage that still
+/// falls outside, its own qdot being larger, takes libm's: sincos_near's own check.) At the
+/// chapter's speeds (up to a few rad/s, h = 0.01 s) an anchor serves several steps.
+template <typename Q, typename Qd>
+bool anchor_holds(const ModelData& data, const Q& q, const Qd& qdot, double h) noexcept {
+  bool any = false;
+  const Eigen::Index n = std::min<Eigen::Index>(q.size(), data.anchor_q.size());
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double qa = data.anchor_q(i);
+    if (std::isnan(qa)) continue;
+    if (!(std::abs(q(i) - qa) <= kMaxAngleIncrement && std::abs(q(i) + h * qdot(i) - qa) <= kMaxAngleIncrement))
+      return false;
+    any = true;
+  }
+  return any;
+}
+
+}  // namespace
 
 ClosedFormRk4Plant::ClosedFormRk4Plant(const Model& model)
     : model_(model),
@@ -36,7 +63,7 @@ bool ClosedFormRk4Plant::advance_sized(Eigen::Ref<Eigen::VectorXd> y,
     q_applied_ = q_applied;
     y_ = y;
     for (int j = 0; j < substeps; ++j) {
-      model_.anchor_trig(y_.head(n_), data_);  // the stages' sines and cosines near y's
+      if (!anchor_holds(data_, y_.head(n_), y_.segment(n_, n_), h)) model_.anchor_trig(y_.head(n_), data_);
       rk4_step(f, t + j * h, h, y_, rk4_);
     }
     y = y_;
@@ -54,9 +81,11 @@ bool ClosedFormRk4Plant::advance_sized(Eigen::Ref<Eigen::VectorXd> y,
     Vec state = y_fixed;
     BasicRk4Workspace<Vec> ws;
     for (int j = 0; j < substeps; ++j) {
-      // The four stages sit within h qdot of the step's start: anchor their sines and
-      // cosines there (Model::anchor_trig), one libm call per angle per step.
-      model_.anchor_trig(state.template head<N>(), data_);
+      // The four stages sit within about h qdot of the step's start: their sines and
+      // cosines come from the anchor kept from earlier steps while the step stays within
+      // its range, else from one set here (Model::anchor_trig, one libm call per angle).
+      if (!anchor_holds(data_, state.template head<N>(), state.template segment<N>(N), h))
+        model_.anchor_trig(state.template head<N>(), data_);
       rk4_step(f, t + j * h, h, state, ws);
     }
     y_fixed = state;

@@ -133,7 +133,7 @@ class Model {
                                 ModelData& data, Eigen::Ref<Eigen::VectorXd> qddot) const noexcept;
   /// Stores in data's anchor the sines and cosines at q ((n x 1)) of the joint angles
   /// forward_dynamics() reads, so that its calls at configurations near q (an integrator's
-  /// stages within one step) form them by angle addition. The results of forward_dynamics()
+  /// stages, over one step or several: ClosedFormRk4Plant) form them by angle addition. The results of forward_dynamics()
   /// then depend on (q, the anchor): sines and cosines within 2^-52 of libm's (absolute),
   /// and the same bits as without an anchor at q itself. Default: no anchor (entries stay NaN), for
   /// models whose forward dynamics has no such shortcut. noexcept, allocation-free.

@@ -15,7 +15,7 @@
 /// Real-time: `advance()` is noexcept and allocation-free once the plant is constructed. It
 /// returns false when the new state is not finite (or an input was mis-sized / non-finite);
 /// the simulator then ends the run as non-finite at the next sample. One plant per run: a plant
-/// holds the scratch of its integration.
+/// holds the scratch of its integration (ClosedFormRk4Plant also its trigonometric anchor).
 
 #include <Eigen/Core>
 #include <string_view>
@@ -42,9 +42,15 @@ class Plant {
 
 /// Classical RK4 of the closed-form dynamics H(q) qddot + C(q, qdot) = Q_a of a `Model`,
 /// qddot from `Model::forward_dynamics` (a Cholesky solve by default; H is symmetric positive
-/// definite), the energy integral E an extra state of the same RK4 steps. Each step first
-/// anchors the model's sines and cosines at its start (`Model::anchor_trig`), so that the
-/// closed-form models form the later stages' by angle addition. For 2 and 3 joints
+/// definite), the energy integral E an extra state of the same RK4 steps. The closed-form
+/// models form the stages' sines and cosines by angle addition from an anchor
+/// (`Model::anchor_trig`). The plant keeps the anchor from step to step, and from one
+/// advance() to the next, while the step's angles stay within the series' range of it (from
+/// q to q + h qdot). Otherwise it sets the anchor anew at the step's start: one libm call per
+/// angle every few steps at the chapter's speeds, not one per step. A step's result thus
+/// depends on where the anchor was last set, by rounding only: sines and cosines within
+/// 2^-52 of libm's (angle_increment.hpp). A new plant per run gives a run the same bits
+/// every time (the simulator builds one per run). For 2 and 3 joints
 /// the state and the RK4 stages are fixed-size (on the stack, no run-time-size loops). The
 /// model must outlive the plant.
 class ClosedFormRk4Plant final : public Plant {
