@@ -339,6 +339,50 @@ TEST_P(ModelProperties, AllTermsHasTheBitsOfTheSeparateCalls) {
   }
 }
 
+// The per-state calls take their sines and cosines through data's anchor and move it to q when
+// q has left its range (Model::kinematics()). Along a loop's path (q advancing by 0.01 qdot per
+// call, |qdot| 1.5-2.5 rad/s: an anchor move every few calls), a data kept from call to call
+// stays within rounding of a fresh data's terms (libm's sines and cosines) at every call; the
+// anchor lags q at most calls (the series, not libm, served them) and moves many times; and
+// all_terms() on one kept data has the bits of the three separate calls on another.
+TEST_P(ModelProperties, PerStateCallsFollowTheirAnchorWithinRounding) {
+  const double tol = 1e-14;  // of max(1, |value|); the sines and cosines are within 2^-52
+  const double same = test::fused_or(1e-14);  // 0, bit for bit, without FMA
+  ModelData all = model().make_data();
+  ModelData each = model().make_data();
+  VectorXd q = random_state(model(), rng_).q;
+  VectorXd qdot(model().dof());
+  for (Eigen::Index i = 0; i < qdot.size(); ++i) qdot(i) = (i % 2 == 0 ? 1.0 : -1.0) * (1.5 + 0.5 * i);
+  int lagging = 0, moves = 0, revolute_calls = 0;
+  for (int k = 0; k < 400; ++k, q += 0.01 * qdot) {
+    const VectorXd anchor_before = all.anchor_q;
+    ModelData fresh = model().make_data();
+    model().all_terms(q, qdot, fresh);
+    model().all_terms(q, qdot, all);
+    model().kinematics(q, each);
+    model().jdot_qdot(q, qdot, each);
+    model().dynamics(q, qdot, each);
+    EXPECT_TRUE(test::near(all.x, fresh.x, tol)) << "x, k = " << k;
+    EXPECT_TRUE(test::near(all.J, fresh.J, tol)) << "J, k = " << k;
+    EXPECT_TRUE(test::near(all.jdot_qdot, fresh.jdot_qdot, tol)) << "jdot_qdot, k = " << k;
+    EXPECT_TRUE(test::near(all.H, fresh.H, tol)) << "H, k = " << k;
+    EXPECT_TRUE(test::near(all.C, fresh.C, tol)) << "C, k = " << k;
+    EXPECT_TRUE(test::near(all.x, each.x, same) && test::near(all.J, each.J, same) &&
+                test::near(all.jdot_qdot, each.jdot_qdot, same) && test::near(all.H, each.H, same) &&
+                test::near(all.C, each.C, same))
+        << "all_terms() against the separate calls, k = " << k;
+    for (Eigen::Index i = 0; i < q.size(); ++i) {
+      if (model().joint_is_prismatic(i)) continue;
+      ++revolute_calls;
+      if (all.anchor_q(i) != q(i)) ++lagging;
+      if (!(all.anchor_q(i) == anchor_before(i))) ++moves;
+      EXPECT_LE(std::abs(all.anchor_q(i) - q(i)), kMaxAngleIncrement) << "joint " << i << ", k = " << k;
+    }
+  }
+  EXPECT_GT(lagging, revolute_calls / 2) << "the series served most calls";
+  EXPECT_GT(moves, revolute_calls / 8) << "the anchor followed q";
+}
+
 // The closed-form forward dynamics (PlanarArm, MobileArm override Model::forward_dynamics)
 // against the equation of motion itself: H qddot + C = tau, with H and C from dynamics().
 TEST_P(ModelProperties, ForwardDynamicsSolvesTheEquationOfMotion) {
@@ -713,9 +757,10 @@ TEST(PlanarArmTest, ModelInterfaceMatchesClosedForm) {
   p.gravity = tilted_gravity();
   const PlanarArm arm(p);
   const Model& model = arm;
-  ModelData d = model.make_data();
   std::mt19937 rng(7);
   for (int trial = 0; trial < 50; ++trial) {
+    // A fresh data: its anchor is set at s.q, so the terms have libm's bits (model.hpp).
+    ModelData d = model.make_data();
     const State s = random_state(model, rng);
     const Eigen::Vector2d q = s.q;
     const Eigen::Vector2d qdot = s.qdot;
@@ -842,9 +887,9 @@ TEST(MobileArmTest, ModelInterfaceMatchesClosedForm) {
   p.gravity = tilted_gravity();
   const MobileArm robot(p);
   const Model& model = robot;
-  ModelData d = model.make_data();
   std::mt19937 rng(8);
   for (int trial = 0; trial < 50; ++trial) {
+    ModelData d = model.make_data();  // fresh: libm's bits, as above
     const State s = random_state(model, rng);
     const Eigen::Vector3d q = s.q;
     const Eigen::Vector3d qdot = s.qdot;

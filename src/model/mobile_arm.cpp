@@ -44,6 +44,12 @@ struct LinkAngles {
       : c2(a2.c), s2(a2.s), c3(a3.c), s3(a3.s), c23(c2 * c3 - s2 * s3), s23(s2 * c3 + c2 * s3) {}
 };
 
+/// The link angles at q from data's tracked anchor (detail::tracked_sincos) of the arm's two
+/// joints (q1 is the base's position): what the per-state calls of MobileArm read.
+LinkAngles tracked_angles(const Model::ConstVec& q, ModelData& data) noexcept {
+  return LinkAngles(detail::tracked_sincos(data, 1, q(1)), detail::tracked_sincos(data, 2, q(2)));
+}
+
 /// (3 x 1) (x, y, theta): the fixed-base arm's tip shifted by the base position q1.
 Eigen::Vector3d tip(const MobileArmParams& p, const Eigen::Vector3d& q,
                     const LinkAngles& a) noexcept {
@@ -169,20 +175,30 @@ Eigen::Vector3d bias(const MobileArmParams& p, const Eigen::Vector3d& q,
   return bias_at(p, LinkAngles(q), qdot);
 }
 
-void kinematics(const MobileArmParams& p, const Eigen::Vector3d& q, Terms& t) noexcept {
-  const LinkAngles a(q);
+namespace {
+void kinematics_at(const MobileArmParams& p, const Eigen::Vector3d& q, const LinkAngles& a,
+                   Terms& t) noexcept {
   t.x = tip(p, q, a);
   t.J = tip_jacobian(p, a);
 }
 
-void all_terms(const MobileArmParams& p, const Eigen::Vector3d& q, const Eigen::Vector3d& qdot,
-               Terms& t) noexcept {
-  const LinkAngles a(q);
+void all_terms_at(const MobileArmParams& p, const Eigen::Vector3d& q, const Eigen::Vector3d& qdot,
+                  const LinkAngles& a, Terms& t) noexcept {
   t.x = tip(p, q, a);
   t.J = tip_jacobian(p, a);
   t.jdot_qdot = jdot_qdot_at(p, a, qdot);
   t.H = inertia_at(p, a);
   t.C = bias_at(p, a, qdot);
+}
+}  // namespace
+
+void kinematics(const MobileArmParams& p, const Eigen::Vector3d& q, Terms& t) noexcept {
+  kinematics_at(p, q, LinkAngles(q), t);
+}
+
+void all_terms(const MobileArmParams& p, const Eigen::Vector3d& q, const Eigen::Vector3d& qdot,
+               Terms& t) noexcept {
+  all_terms_at(p, q, qdot, LinkAngles(q), t);
 }
 
 double potential_energy(const MobileArmParams& p, const Eigen::Vector3d& q) noexcept {
@@ -200,21 +216,23 @@ double potential_energy(const MobileArmParams& p, const Eigen::Vector3d& q) noex
 
 MobileArm::MobileArm(const MobileArmParams& params) : p_(params) { p_.validate(); }
 
+// The per-state calls take their sines and cosines from data's tracked anchor (model.hpp).
+
 void MobileArm::kinematics(const ConstVec& q, ModelData& data) const noexcept {
   // One set of sines and cosines serves both x and J.
   mobile_arm::Terms t;
-  mobile_arm::kinematics(p_, Eigen::Vector3d(q(0), q(1), q(2)), t);
+  mobile_arm::kinematics_at(p_, Eigen::Vector3d(q(0), q(1), q(2)), tracked_angles(q, data), t);
   detail::store_task_terms<3>(t.x, t.J, data);
 }
 
 void MobileArm::jdot_qdot(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept {
-  data.jdot_qdot = mobile_arm::jdot_qdot(p_, Eigen::Vector3d(q(0), q(1), q(2)),
-                                         Eigen::Vector3d(qdot(0), qdot(1), qdot(2)));
+  data.jdot_qdot = mobile_arm::jdot_qdot_at(p_, tracked_angles(q, data),
+                                            Eigen::Vector3d(qdot(0), qdot(1), qdot(2)));
 }
 
 void MobileArm::dynamics(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept {
   // One set of sines and cosines serves both H and C.
-  const LinkAngles a(Eigen::Vector3d(q(0), q(1), q(2)));
+  const LinkAngles a = tracked_angles(q, data);
   data.H = mobile_arm::inertia_at(p_, a);
   data.C = mobile_arm::bias_at(p_, a, Eigen::Vector3d(qdot(0), qdot(1), qdot(2)));
 }
@@ -222,8 +240,8 @@ void MobileArm::dynamics(const ConstVec& q, const ConstVec& qdot, ModelData& dat
 void MobileArm::all_terms(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept {
   // kinematics(), jdot_qdot() and dynamics() on one set of sines and cosines.
   mobile_arm::Terms t;
-  mobile_arm::all_terms(p_, Eigen::Vector3d(q(0), q(1), q(2)),
-                        Eigen::Vector3d(qdot(0), qdot(1), qdot(2)), t);
+  mobile_arm::all_terms_at(p_, Eigen::Vector3d(q(0), q(1), q(2)),
+                           Eigen::Vector3d(qdot(0), qdot(1), qdot(2)), tracked_angles(q, data), t);
   detail::store_task_terms<3>(t.x, t.J, data);
   data.jdot_qdot = t.jdot_qdot;
   data.H = t.H;

@@ -60,6 +60,12 @@ struct LinkAngles {
       : c1(a1.c), s1(a1.s), c2(a2.c), s2(a2.s), c12(c1 * c2 - s1 * s2), s12(s1 * c2 + c1 * s2) {}
 };
 
+/// The link angles at q from data's tracked anchor (detail::tracked_sincos): what the
+/// per-state calls of PlanarArm read.
+LinkAngles tracked_angles(const Model::ConstVec& q, ModelData& data) noexcept {
+  return LinkAngles(detail::tracked_sincos(data, 0, q(0)), detail::tracked_sincos(data, 1, q(1)));
+}
+
 /// (2 x 1) x = l1 (c1, s1) + l2 (c12, s12).
 Eigen::Vector2d tip(const PlanarArmParams& p, const LinkAngles& a) noexcept {
   return Eigen::Vector2d(p.l1 * a.c1 + p.l2 * a.c12, p.l1 * a.s1 + p.l2 * a.s12);
@@ -157,20 +163,29 @@ Eigen::Vector2d bias(const PlanarArmParams& p, const Eigen::Vector2d& q,
   return bias_at(p, LinkAngles(q), qdot);
 }
 
-void kinematics(const PlanarArmParams& p, const Eigen::Vector2d& q, Terms& t) noexcept {
-  const LinkAngles a(q);
+namespace {
+void kinematics_at(const PlanarArmParams& p, const LinkAngles& a, Terms& t) noexcept {
   t.x = tip(p, a);
   t.J = tip_jacobian(p, a);
 }
 
-void all_terms(const PlanarArmParams& p, const Eigen::Vector2d& q, const Eigen::Vector2d& qdot,
-               Terms& t) noexcept {
-  const LinkAngles a(q);
+void all_terms_at(const PlanarArmParams& p, const LinkAngles& a, const Eigen::Vector2d& qdot,
+                  Terms& t) noexcept {
   t.x = tip(p, a);
   t.J = tip_jacobian(p, a);
   t.jdot_qdot = jdot_qdot_at(p, a, qdot);
   t.H = inertia_from_cos(p, a.c2);
   t.C = bias_at(p, a, qdot);
+}
+}  // namespace
+
+void kinematics(const PlanarArmParams& p, const Eigen::Vector2d& q, Terms& t) noexcept {
+  kinematics_at(p, LinkAngles(q), t);
+}
+
+void all_terms(const PlanarArmParams& p, const Eigen::Vector2d& q, const Eigen::Vector2d& qdot,
+               Terms& t) noexcept {
+  all_terms_at(p, LinkAngles(q), qdot, t);
 }
 
 double potential_energy(const PlanarArmParams& p, const Eigen::Vector2d& q) noexcept {
@@ -185,21 +200,22 @@ double potential_energy(const PlanarArmParams& p, const Eigen::Vector2d& q) noex
 
 PlanarArm::PlanarArm(const PlanarArmParams& params) : p_(params) { p_.validate(); }
 
+// The per-state calls take their sines and cosines from data's tracked anchor (model.hpp).
+
 void PlanarArm::kinematics(const ConstVec& q, ModelData& data) const noexcept {
   // One set of sines and cosines serves both x and J.
   planar_arm::Terms t;
-  planar_arm::kinematics(p_, Eigen::Vector2d(q(0), q(1)), t);
+  planar_arm::kinematics_at(p_, tracked_angles(q, data), t);
   detail::store_task_terms<2>(t.x, t.J, data);
 }
 
 void PlanarArm::jdot_qdot(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept {
-  data.jdot_qdot =
-      planar_arm::jdot_qdot(p_, Eigen::Vector2d(q(0), q(1)), Eigen::Vector2d(qdot(0), qdot(1)));
+  data.jdot_qdot = planar_arm::jdot_qdot_at(p_, tracked_angles(q, data), Eigen::Vector2d(qdot(0), qdot(1)));
 }
 
 void PlanarArm::dynamics(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept {
   // One set of sines and cosines serves both H and C.
-  const LinkAngles a(Eigen::Vector2d(q(0), q(1)));
+  const LinkAngles a = tracked_angles(q, data);
   data.H = planar_arm::inertia_from_cos(p_, a.c2);
   data.C = planar_arm::bias_at(p_, a, Eigen::Vector2d(qdot(0), qdot(1)));
 }
@@ -207,7 +223,7 @@ void PlanarArm::dynamics(const ConstVec& q, const ConstVec& qdot, ModelData& dat
 void PlanarArm::all_terms(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept {
   // kinematics(), jdot_qdot() and dynamics() on one set of sines and cosines.
   planar_arm::Terms t;
-  planar_arm::all_terms(p_, Eigen::Vector2d(q(0), q(1)), Eigen::Vector2d(qdot(0), qdot(1)), t);
+  planar_arm::all_terms_at(p_, tracked_angles(q, data), Eigen::Vector2d(qdot(0), qdot(1)), t);
   detail::store_task_terms<2>(t.x, t.J, data);
   data.jdot_qdot = t.jdot_qdot;
   data.H = t.H;

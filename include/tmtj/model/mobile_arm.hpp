@@ -74,13 +74,16 @@ class MobileArm final : public Model {
   std::vector<std::string> task_names() const override { return {"x", "y", "theta"}; }
   bool joint_is_prismatic(Eigen::Index i) const noexcept override { return i == 0; }
 
+  /// kinematics(), jdot_qdot(), dynamics(), all_terms(): the terms of namespace mobile_arm's
+  /// functions, from sines and cosines through data's anchor, which they move to q when q
+  /// has left its range (see Model::kinematics()).
   void kinematics(const ConstVec& q, ModelData& data) const noexcept override;
   void jdot_qdot(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept override;
   void dynamics(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept override;
   /// One set of sines and cosines for x, J, Jdot qdot, H and C.
   void all_terms(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept override;
   /// Closed form: H and C from one set of sines and cosines, qddot by the 3 x 3 cofactor
-  /// inverse (one division). Reads only data's anchor (anchor_trig()).
+  /// inverse (one division). Reads data's anchor (anchor_trig()), never moves it.
   void forward_dynamics(const ConstVec& q, const ConstVec& qdot, const ConstVec& tau,
                         ModelData& data, Eigen::Ref<Eigen::VectorXd> qddot) const noexcept override;
   /// Anchors the joint angles forward_dynamics() reads.

@@ -39,10 +39,13 @@ struct ModelData {
   Eigen::VectorXd jdot_qdot;  ///< (m x 1) Jdot(q, qdot) qdot
   Eigen::MatrixXd H;          ///< (n x n) joint-space inertia, symmetric positive definite
   Eigen::VectorXd C;          ///< (n x 1) Coriolis + centripetal + gravity generalized forces
-  /// The trigonometric anchor (`Model::anchor_trig()`): (n x 1) joint angles q_a and their
-  /// sines and cosines. forward_dynamics() of the closed-form models takes sin and cos of a
-  /// joint within 1/16 rad of its q_a by angle addition from them (angle_increment.hpp)
-  /// instead of a libm call. A NaN q_a entry (make_data()'s value) means no anchor there.
+  /// The trigonometric anchor: (n x 1) joint angles q_a and their sines and cosines. The
+  /// closed-form models take sin and cos of a joint within 1/16 rad of its q_a by angle
+  /// addition from them (angle_increment.hpp) instead of a libm call: forward_dynamics()
+  /// from the anchor `Model::anchor_trig()` set (a plant sets it at the start of a step), the
+  /// per-state calls (kinematics(), jdot_qdot(), dynamics(), all_terms()) from one they move
+  /// to q themselves when q has left its range (detail::tracked_sincos). A NaN q_a entry
+  /// (make_data()'s value) means no anchor there.
   Eigen::VectorXd anchor_q, anchor_sin, anchor_cos;
   std::unique_ptr<ModelScratch> scratch;  ///< backend scratch, or null
 };
@@ -66,6 +69,21 @@ inline void set_anchor(ModelData& data, Eigen::Index i, double qi) noexcept {
   data.anchor_q(i) = qi;
   data.anchor_sin(i) = std::sin(qi);
   data.anchor_cos(i) = std::cos(qi);
+}
+
+/// sin and cos of joint i at angle qi for the per-state calls (kinematics(), jdot_qdot(),
+/// dynamics(), all_terms()) of the closed-form models: from data's anchor when qi is within
+/// 1/16 rad of it (angle_increment.hpp), else from libm, and then the anchor moves to qi, so
+/// that a loop's next calls, a period's motion away, take the series again (at the chapter's
+/// speeds an anchor serves several periods). At the anchor itself, and on a fresh
+/// make_data(), libm's bits. Without a slot for joint i, libm's.
+inline SinCos tracked_sincos(ModelData& data, Eigen::Index i, double qi) noexcept {
+  if (!has_anchor_slot(data, i)) return {std::sin(qi), std::cos(qi)};
+  const double qa = data.anchor_q(i);
+  if (std::abs(qi - qa) <= kMaxAngleIncrement)
+    return sincos_near(qi, qa, data.anchor_sin(i), data.anchor_cos(i));
+  set_anchor(data, i, qi);
+  return {data.anchor_sin(i), data.anchor_cos(i)};
 }
 
 /// data.x = x ((K x 1)) and data.J = J ((K x K)) through fixed-size views where data has those
@@ -111,6 +129,12 @@ class Model {
   virtual ModelData make_data() const;
 
   /// Writes `data.x` and `data.J` for configuration q.
+  ///
+  /// The per-state calls below (kinematics(), jdot_qdot(), dynamics(), all_terms()) may keep
+  /// state in data besides their outputs: the closed-form models take their sines and
+  /// cosines from data's anchor (see ModelData) and move it. Their results then depend on
+  /// (q, the anchor): within 2^-52 (absolute) of libm's sines and cosines, libm's own bits on
+  /// a fresh make_data(); the same history gives the same bits. Give each loop its own data.
   virtual void kinematics(const ConstVec& q, ModelData& data) const noexcept = 0;
   /// Writes `data.jdot_qdot` = Jdot(q, qdot) qdot.
   virtual void jdot_qdot(const ConstVec& q, const ConstVec& qdot,
@@ -120,7 +144,7 @@ class Model {
                         ModelData& data) const noexcept = 0;
   /// Everything the model-based law reads at (q, qdot): data.x and data.J (kinematics()),
   /// data.jdot_qdot (jdot_qdot()), data.H and data.C (dynamics()), each with the same bits
-  /// as its own call writes. Default: the three calls in turn. The closed-form models
+  /// as its own call writes from the same data. Default: the three calls in turn. The closed-form models
   /// override it to compute their sines and cosines once, as Pinocchio's computeAllTerms
   /// shares one pass over the tree. noexcept, allocation-free.
   virtual void all_terms(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept;

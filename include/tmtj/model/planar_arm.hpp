@@ -96,13 +96,16 @@ class PlanarArm final : public Model {
   std::vector<std::string> task_names() const override { return {"x", "y"}; }
   bool joint_is_prismatic(Eigen::Index) const noexcept override { return false; }
 
+  /// kinematics(), jdot_qdot(), dynamics(), all_terms(): the terms of namespace planar_arm's
+  /// functions, from sines and cosines through data's anchor, which they move to q when q
+  /// has left its range (see Model::kinematics()).
   void kinematics(const ConstVec& q, ModelData& data) const noexcept override;
   void jdot_qdot(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept override;
   void dynamics(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept override;
   /// One set of sines and cosines for x, J, Jdot qdot, H and C.
   void all_terms(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept override;
   /// Closed form: H and C from one sin/cos pair of q2 (and of q1 only with gravity), then
-  /// qddot by the 2 x 2 inverse (one division). Reads only data's anchor (anchor_trig()).
+  /// qddot by the 2 x 2 inverse (one division). Reads data's anchor (anchor_trig()), never moves it.
   void forward_dynamics(const ConstVec& q, const ConstVec& qdot, const ConstVec& tau,
                         ModelData& data, Eigen::Ref<Eigen::VectorXd> qddot) const noexcept override;
   /// Anchors the joint angles forward_dynamics() reads.
