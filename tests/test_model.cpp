@@ -757,6 +757,10 @@ TEST(PlanarArmTest, ModelInterfaceMatchesClosedForm) {
   p.gravity = tilted_gravity();
   const PlanarArm arm(p);
   const Model& model = arm;
+  // Bit for bit without FMA; where the build fuses multiply-adds the Model's path and the
+  // free functions are inlined differently and may fuse different products
+  // (fused_multiply_add.hpp), so there they agree to 1e-14 of max(1, |value|).
+  const double tol = test::fused_or(1e-14);
   std::mt19937 rng(7);
   for (int trial = 0; trial < 50; ++trial) {
     // A fresh data: its anchor is set at s.q, so the terms have libm's bits (model.hpp).
@@ -767,11 +771,11 @@ TEST(PlanarArmTest, ModelInterfaceMatchesClosedForm) {
     model.kinematics(s.q, d);
     model.jdot_qdot(s.q, s.qdot, d);
     model.dynamics(s.q, s.qdot, d);
-    EXPECT_EQ(d.x, VectorXd(planar_arm::position(p, q)));
-    EXPECT_EQ(d.J, MatrixXd(planar_arm::jacobian(p, q)));
-    EXPECT_EQ(d.jdot_qdot, VectorXd(planar_arm::jdot_qdot(p, q, qdot)));
-    EXPECT_EQ(d.H, MatrixXd(planar_arm::inertia(p, q)));
-    EXPECT_EQ(d.C, VectorXd(planar_arm::bias(p, q, qdot)));
+    EXPECT_TRUE(test::near(d.x, VectorXd(planar_arm::position(p, q)), tol));
+    EXPECT_TRUE(test::near(d.J, MatrixXd(planar_arm::jacobian(p, q)), tol));
+    EXPECT_TRUE(test::near(d.jdot_qdot, VectorXd(planar_arm::jdot_qdot(p, q, qdot)), tol));
+    EXPECT_TRUE(test::near(d.H, MatrixXd(planar_arm::inertia(p, q)), tol));
+    EXPECT_TRUE(test::near(d.C, VectorXd(planar_arm::bias(p, q, qdot)), tol));
     EXPECT_EQ(model.potential_energy(s.q), planar_arm::potential_energy(p, q));
   }
 }
@@ -887,6 +891,7 @@ TEST(MobileArmTest, ModelInterfaceMatchesClosedForm) {
   p.gravity = tilted_gravity();
   const MobileArm robot(p);
   const Model& model = robot;
+  const double tol = test::fused_or(1e-14);  // 0 without FMA, as above
   std::mt19937 rng(8);
   for (int trial = 0; trial < 50; ++trial) {
     ModelData d = model.make_data();  // fresh: libm's bits, as above
@@ -896,11 +901,11 @@ TEST(MobileArmTest, ModelInterfaceMatchesClosedForm) {
     model.kinematics(s.q, d);
     model.jdot_qdot(s.q, s.qdot, d);
     model.dynamics(s.q, s.qdot, d);
-    EXPECT_EQ(d.x, VectorXd(mobile_arm::position(p, q)));
-    EXPECT_EQ(d.J, MatrixXd(mobile_arm::jacobian(p, q)));
-    EXPECT_EQ(d.jdot_qdot, VectorXd(mobile_arm::jdot_qdot(p, q, qdot)));
-    EXPECT_EQ(d.H, MatrixXd(mobile_arm::inertia(p, q)));
-    EXPECT_EQ(d.C, VectorXd(mobile_arm::bias(p, q, qdot)));
+    EXPECT_TRUE(test::near(d.x, VectorXd(mobile_arm::position(p, q)), tol));
+    EXPECT_TRUE(test::near(d.J, MatrixXd(mobile_arm::jacobian(p, q)), tol));
+    EXPECT_TRUE(test::near(d.jdot_qdot, VectorXd(mobile_arm::jdot_qdot(p, q, qdot)), tol));
+    EXPECT_TRUE(test::near(d.H, MatrixXd(mobile_arm::inertia(p, q)), tol));
+    EXPECT_TRUE(test::near(d.C, VectorXd(mobile_arm::bias(p, q, qdot)), tol));
     EXPECT_EQ(model.potential_energy(s.q), mobile_arm::potential_energy(p, q));
   }
 }
