@@ -181,6 +181,7 @@ void bench_closed_loop_ref(benchmark::State& state) {
     y << 0.03, std::numbers::pi / 2, 1.5, -1.0, 0.0;
     V2 xd, xdd, xddd;
     V2 qa = V2::Zero();
+    TrajectoryData desired;  // as the Simulation holds
     auto f = [&](double, const V5& s, V5& d) noexcept {
       const V2 q = s.head<2>(), qd = s.segment<2>(2);
       V2 qdd;
@@ -191,7 +192,7 @@ void bench_closed_loop_ref(benchmark::State& state) {
     for (int k = 0; k < kSamples; ++k) {
       const double t = k * dt;
       arm.kinematics(y.head<2>(), data);
-      path.evaluate(t, xd, xdd, xddd);
+      path.evaluate_tracked(t, desired, xd, xdd, xddd);
       in.e = xd - data.x;
       in.J = data.J;
       in.edot = xdd;

@@ -453,13 +453,16 @@ Replay replay(const Rig& s, LawKind kind, const SimLog& log) {
   Controller c = chapter_controller(kind, n, m);
   auto in = c.make_input();
   auto out = c.make_output();
+  // Fresh data for the model and the trajectory, called at the run's states in its order: the
+  // anchors follow the Simulation's, so the replay takes the same bits.
   tmtj::ModelData d = s.model->make_data();
+  tmtj::TrajectoryData desired;
   Eigen::VectorXd xd(m), xdd(m), xddd(m);
   Replay r;
   for (Index k = 0; k < log.samples; ++k) {
     const Eigen::VectorXd q = log.q.col(k), qdm = log.qdot_meas.col(k);
     s.model->kinematics(q, d);
-    s.trajectory->evaluate(log.t(k), xd, xdd, xddd);
+    s.trajectory->evaluate_tracked(log.t(k), desired, xd, xdd, xddd);
     in.e = xd - d.x;
     in.edot = xdd;
     in.edot.noalias() -= d.J * qdm;

@@ -303,6 +303,95 @@ TEST(Trajectory, ChainRuleMatchesFiniteDifferences) {
   }
 }
 
+/// evaluate_tracked() along a loop's times: within rounding of evaluate(), with its anchor
+/// lagging the path angle (the series served the call), moving when the angle has left 1/16
+/// rad of it, and the same bits for the same history.
+TEST(Trajectory, TrackedEvaluationFollowsItsAnchorWithinRounding) {
+  std::vector<Case> cases = path_cases();
+  for (bool with_orientation : {true, false}) {
+    tmtj::CartesianCircleParams cc;
+    cc.centre = Eigen::Vector3d(0.4, -0.1, 0.6);
+    cc.radius = 0.15;
+    cc.phase0 = 0.9;
+    cc.orientation = Eigen::Vector3d(0.1, -0.2, 0.3);
+    cc.with_orientation = with_orientation;
+    cases.push_back({with_orientation ? "cartesian circle(pose)" : "cartesian circle(position)",
+                     [cc](const PhaseParams& ph) {
+                       return std::make_unique<tmtj::CartesianCircle>(cc, ph);
+                     }});
+  }
+  const double dt = 0.01;  // the chapter's sample period
+  const int samples = 2001;
+  for (const Case& c : cases) {
+    // The angle the anchor follows: phi, or phi + phi0 for the Cartesian circle.
+    const double offset = c.name.rfind("cartesian", 0) == 0 ? 0.9 : 0.0;
+    for (Kind kind : {Kind::constant, Kind::rising}) {
+      for (Reading reading : {Reading::integrated, Reading::product}) {
+        const PhaseParams phase = make_phase(kind, reading);
+        const auto traj = c.make(phase);
+        const Eigen::Index m = traj->dim();
+        Eigen::VectorXd x(m), xd(m), xdd(m), xt(m), xdt(m), xddt(m), x2(m), xd2(m), xdd2(m);
+        tmtj::TrajectoryData data, twin;
+        int lagging = 0, moves = 0;
+        double worst = 0.0;
+        for (int k = 0; k < samples; ++k) {
+          const double t = k * dt;
+          const double before = data.angle_a;
+          traj->evaluate(t, x, xd, xdd);
+          traj->evaluate_tracked(t, data, xt, xdt, xddt);
+          traj->evaluate_tracked(t, twin, x2, xd2, xdd2);
+          const std::string where = c.name + " kind " + std::to_string(static_cast<int>(kind)) +
+                                    " reading " + std::to_string(static_cast<int>(reading)) +
+                                    " k = " + std::to_string(k);
+          if (k == 0) {  // a fresh data: libm's bits
+            ASSERT_EQ(xt, x) << where;
+            ASSERT_EQ(xdt, xd) << where;
+            ASSERT_EQ(xddt, xdd) << where;
+          }
+          ASSERT_EQ(x2, xt) << where;  // same history, same bits
+          ASSERT_EQ(xd2, xdt) << where;
+          ASSERT_EQ(xdd2, xddt) << where;
+          const double angle = evaluate_phase(phase, t).phi + offset;
+          ASSERT_LE(std::abs(angle - data.angle_a), tmtj::kMaxAngleIncrement) << where;
+          if (data.angle_a != before) ++moves;
+          if (data.angle_a != angle) ++lagging;
+          auto rel = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+            return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, b.cwiseAbs().maxCoeff());
+          };
+          worst = std::max({worst, rel(xt, x), rel(xdt, xd), rel(xddt, xdd)});
+        }
+        const std::string where = c.name + " kind " + std::to_string(static_cast<int>(kind)) +
+                                  " reading " + std::to_string(static_cast<int>(reading));
+        EXPECT_LE(worst, 1e-14) << where;
+        // phidot runs 1 to 3 rad/s: an anchor serves 2 to 6 periods of 0.01 s.
+        EXPECT_GE(lagging, samples / 2) << where;
+        EXPECT_GE(moves, samples / 8) << where;
+        EXPECT_LE(moves, samples / 2) << where;
+      }
+    }
+  }
+}
+
+/// A trajectory without an angle of its own takes the default: evaluate(), data untouched.
+TEST(Trajectory, TrackedEvaluationDefaultsToEvaluate) {
+  struct Line final : tmtj::Trajectory {
+    Eigen::Index dim() const noexcept override { return 2; }
+    void evaluate(double t, Vec x, Vec xdot, Vec xddot) const noexcept override {
+      x << 0.5 * t, 1.0 - t;
+      xdot << 0.5, -1.0;
+      xddot.setZero();
+    }
+  };
+  const Line line;
+  tmtj::TrajectoryData data;
+  Eigen::VectorXd x(2), xd(2), xdd(2);
+  line.evaluate_tracked(0.75, data, x, xd, xdd);
+  EXPECT_EQ(x, Eigen::Vector2d(0.375, 0.25));
+  EXPECT_EQ(xd, Eigen::Vector2d(0.5, -1.0));
+  EXPECT_EQ(xdd, Eigen::Vector2d::Zero());
+  EXPECT_TRUE(std::isnan(data.angle_a));
+}
+
 /// Expects `f` to throw std::invalid_argument whose message contains `text`.
 void expect_invalid(const std::function<void()>& f, const std::string& text) {
   try {

@@ -234,7 +234,7 @@ bool Simulation::step_through(In& in, Out& out, Update update) noexcept {
   if (mb) model_.all_terms(q_meas_, qdot_meas_, sense_);
   else model_.kinematics(q_meas_, sense_);
   if (!q_noise) x_true = x;
-  trajectory_.evaluate(t, x_des_, xdot_des_, xddot_des_);
+  trajectory_.evaluate_tracked(t, desired_, x_des_, xdot_des_, xddot_des_);
   model_.task_error(x_des_, sense_.x, in.e);
   const Eigen::Map<const MatMN> J(sense_.J.data(), m, n);
   Eigen::Map<VecM> edot(in.edot.data(), m);

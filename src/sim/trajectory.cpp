@@ -107,12 +107,25 @@ EIGEN_ALWAYS_INLINE void rotation_power(double c, double s, int p, double& cp, d
 
 void PerturbedCircle::evaluate(double t, Vec x, Vec xdot, Vec xddot) const noexcept {
   const PhaseValue ph = evaluate_phase(phase_, t);
+  evaluate_at(ph, {std::sin(ph.phi), std::cos(ph.phi)}, x, xdot, xddot);
+}
+
+void PerturbedCircle::evaluate_tracked(double t, TrajectoryData& data, Vec x, Vec xdot,
+                                       Vec xddot) const noexcept {
+  const PhaseValue ph = evaluate_phase(phase_, t);
+  evaluate_at(ph, follow_anchor(ph.phi, data.angle_a, data.sin_a, data.cos_a), x, xdot, xddot);
+}
+
+// Inlined into both callers: the tracked one runs every period of a loop.
+EIGEN_ALWAYS_INLINE void PerturbedCircle::evaluate_at(const PhaseValue& ph, SinCos phi, Vec x,
+                                                      Vec xdot, Vec xddot) const noexcept {
   const double R = path_.radius;
   const double a = path_.ripple;
   const double k = path_.harmonic;
-  // One sincos, of phi; phi + phi0 by rotating through phi0, k phi as a power (see the class).
-  const double c_phi = std::cos(ph.phi);
-  const double s_phi = std::sin(ph.phi);
+  // phi's sine and cosine given; phi + phi0 by rotating through phi0, k phi as a power (see
+  // the class).
+  const double c_phi = phi.c;
+  const double s_phi = phi.s;
   const double c = c_phi * cos_phase0_ - s_phi * sin_phase0_;
   const double s = s_phi * cos_phase0_ + c_phi * sin_phase0_;
   double ck, sk;
@@ -158,8 +171,20 @@ Ellipse::Ellipse(const EllipseParams& path, const PhaseParams& phase) : path_(pa
 
 void Ellipse::evaluate(double t, Vec x, Vec xdot, Vec xddot) const noexcept {
   const PhaseValue ph = evaluate_phase(phase_, t);
-  const double c = std::cos(ph.phi);
-  const double s = std::sin(ph.phi);
+  evaluate_at(ph, {std::sin(ph.phi), std::cos(ph.phi)}, x, xdot, xddot);
+}
+
+void Ellipse::evaluate_tracked(double t, TrajectoryData& data, Vec x, Vec xdot,
+                               Vec xddot) const noexcept {
+  const PhaseValue ph = evaluate_phase(phase_, t);
+  evaluate_at(ph, follow_anchor(ph.phi, data.angle_a, data.sin_a, data.cos_a), x, xdot, xddot);
+}
+
+// Inlined into both callers: the tracked one runs every period of a loop.
+EIGEN_ALWAYS_INLINE void Ellipse::evaluate_at(const PhaseValue& ph, SinCos phi, Vec x, Vec xdot,
+                                              Vec xddot) const noexcept {
+  const double c = phi.c;
+  const double s = phi.s;
   const double v2 = ph.phidot * ph.phidot;
 
   // Eq 11.25: f = (ax c, ay s, a_theta c) + offsets, f' = (-ax s, ay c, -a_theta s),
@@ -202,8 +227,22 @@ CartesianCircle::CartesianCircle(const CartesianCircleParams& path, const PhaseP
 
 void CartesianCircle::evaluate(double t, Vec x, Vec xdot, Vec xddot) const noexcept {
   const PhaseValue ph = evaluate_phase(phase_, t);
-  const double c = std::cos(ph.phi + path_.phase0);
-  const double s = std::sin(ph.phi + path_.phase0);
+  const double angle = ph.phi + path_.phase0;
+  evaluate_at(ph, {std::sin(angle), std::cos(angle)}, x, xdot, xddot);
+}
+
+void CartesianCircle::evaluate_tracked(double t, TrajectoryData& data, Vec x, Vec xdot,
+                                       Vec xddot) const noexcept {
+  const PhaseValue ph = evaluate_phase(phase_, t);
+  const double angle = ph.phi + path_.phase0;
+  evaluate_at(ph, follow_anchor(angle, data.angle_a, data.sin_a, data.cos_a), x, xdot, xddot);
+}
+
+// Inlined into both callers: the tracked one runs every period of a loop.
+EIGEN_ALWAYS_INLINE void CartesianCircle::evaluate_at(const PhaseValue& ph, SinCos angle, Vec x,
+                                                      Vec xdot, Vec xddot) const noexcept {
+  const double c = angle.c;
+  const double s = angle.s;
   const double r = path_.radius;
   const double v2 = ph.phidot * ph.phidot;
   x.head<3>() = path_.centre;

@@ -46,4 +46,18 @@ inline SinCos sincos_near(double q, double qa, double sa, double ca) noexcept {
   return {sa + (sa * cos_d_m1 + ca * sin_d), ca + (ca * cos_d_m1 - sa * sin_d)};
 }
 
+/// sin q and cos q for a loop whose angle moves little from one call to the next: from the
+/// anchor (q_a, s_a, c_a) by sincos_near() while |q - q_a| <= 1/16; otherwise (a NaN q_a
+/// included: no anchor yet) from libm, and the anchor moves to q, so that the next calls take
+/// the series again. At the anchor itself, libm's bits. The closed-form models' per-state
+/// calls (model.hpp, detail::tracked_sincos) and the trajectories' phase
+/// (trajectory.hpp, TrajectoryData) follow their anchors with it.
+inline SinCos follow_anchor(double q, double& qa, double& sa, double& ca) noexcept {
+  if (std::abs(q - qa) <= kMaxAngleIncrement) return sincos_near(q, qa, sa, ca);
+  qa = q;
+  sa = std::sin(q);
+  ca = std::cos(q);
+  return {sa, ca};
+}
+
 }  // namespace tmtj

@@ -79,11 +79,7 @@ inline void set_anchor(ModelData& data, Eigen::Index i, double qi) noexcept {
 /// make_data(), libm's bits. Without a slot for joint i, libm's.
 inline SinCos tracked_sincos(ModelData& data, Eigen::Index i, double qi) noexcept {
   if (!has_anchor_slot(data, i)) return {std::sin(qi), std::cos(qi)};
-  const double qa = data.anchor_q(i);
-  if (std::abs(qi - qa) <= kMaxAngleIncrement)
-    return sincos_near(qi, qa, data.anchor_sin(i), data.anchor_cos(i));
-  set_anchor(data, i, qi);
-  return {data.anchor_sin(i), data.anchor_cos(i)};
+  return follow_anchor(qi, data.anchor_q(i), data.anchor_sin(i), data.anchor_cos(i));
 }
 
 /// data.x = x ((K x 1)) and data.J = J ((K x K)) through fixed-size views where data has those

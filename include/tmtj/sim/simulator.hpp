@@ -150,6 +150,7 @@ class Simulation {
   Eigen::VectorXd q_applied_;  // (n) Q_a held over the period
   Eigen::VectorXd zeros_;      // (n) qdot = 0 for G(q) = C(q, 0)
   ModelData sense_;            // model terms at the measured state
+  TrajectoryData desired_;     // the trajectory's anchor, followed from period to period
   ModelData gravity_;          // G(q_m) of the gravity compensation
   std::unique_ptr<Plant> own_plant_;  // the default plant, when none was given
   Plant* plant_ = nullptr;

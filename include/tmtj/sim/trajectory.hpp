@@ -9,9 +9,18 @@
 ///                          w = 1, w_final = 3, tau = 1 s). Read as the integrated phase
 ///                          phi = integral of w dt (the project's default), or as the product
 ///                          phi = w(t) t (the documented alternative).
+///
+/// A loop that evaluates one trajectory at successive times holds a `TrajectoryData` and calls
+/// `evaluate_tracked()`: the path's one sine and cosine per evaluation then come by angle
+/// addition from the data's anchor (angle_increment.hpp) instead of a libm call, while the
+/// angle stays within 1/16 rad of it. Trajectories themselves stay const, and can be shared
+/// by threads; each loop keeps its own data.
 
 #include <Eigen/Core>
+#include <limits>
 #include <memory>
+
+#include "tmtj/model/angle_increment.hpp"
 
 namespace tmtj {
 
@@ -39,6 +48,15 @@ struct PhaseValue {
 /// Evaluates the phase at time t (s).
 PhaseValue evaluate_phase(const PhaseParams& p, double t) noexcept;
 
+/// A loop's trigonometric anchor for a trajectory's path angle (the phase phi, or phi + phi0
+/// where the path turns through it), read and moved by `Trajectory::evaluate_tracked()`.
+/// The default (a NaN angle) is no anchor: the first call sets it, with libm's bits.
+struct TrajectoryData {
+  double angle_a = std::numeric_limits<double>::quiet_NaN();  ///< rad, the anchor's angle
+  double sin_a = 0.0;  ///< sin angle_a
+  double cos_a = 1.0;  ///< cos angle_a
+};
+
 /// Abstract desired trajectory.
 class Trajectory {
  public:
@@ -48,6 +66,18 @@ class Trajectory {
   virtual Eigen::Index dim() const noexcept = 0;
   /// Writes x_des(t), xdot_des(t), xddot_des(t), each (m x 1). Never allocates.
   virtual void evaluate(double t, Vec x, Vec xdot, Vec xddot) const noexcept = 0;
+  /// evaluate() for a loop: the path angle's sine and cosine from data's anchor while the
+  /// angle is within 1/16 rad of it, else from libm, and then the anchor moves to the angle
+  /// (follow_anchor(), angle_increment.hpp). Within 2^-52 of libm's sine and cosine, so the
+  /// outputs are within a few ulp of evaluate()'s (tests/test_trajectory.cpp); the same
+  /// history of calls gives the same bits. The chapter's loop (dt = 0.01 s, phidot <= 3 rad/s)
+  /// moves the angle by 0.03 rad at most per call, so an anchor serves two calls or more.
+  /// This default, for a trajectory without an angle to follow, is evaluate().
+  virtual void evaluate_tracked(double t, TrajectoryData& data, Vec x, Vec xdot,
+                                Vec xddot) const noexcept {
+    (void)data;
+    evaluate(t, x, xdot, xddot);
+  }
 };
 
 /// Eq 11.24, the perturbed circle of the fixed-base experiments (m = 2):
@@ -61,13 +91,13 @@ struct PerturbedCircleParams {
   void validate() const;
 };
 
-/// One libm sincos per evaluation, of phi: the sine and cosine of phi + phi0 follow by a
-/// rotation through phi0 (its sine and cosine kept from construction), and those of k phi, for
-/// an integer k with |k| <= kMaxPowerHarmonic (the chapter's k = 5), as the k-th power of
-/// cos phi + i sin phi by squaring; any other k takes libm's sin and cos of k phi. Against
-/// eq 11.24 in long double, x, xdot and xddot are within (4 + |k|) ulp of their scale
-/// (tests/test_trajectory.cpp); libm's sin(k phi) would first round k phi, an error that
-/// grows with |k phi|, where the power's grows with |k| only.
+/// One libm sincos per evaluation, of phi (evaluate_tracked(): from its anchor): the sine and
+/// cosine of phi + phi0 follow by a rotation through phi0 (its sine and cosine kept from
+/// construction), and those of k phi, for an integer k with |k| <= kMaxPowerHarmonic (the chapter's
+/// k = 5), as the k-th power of cos phi + i sin phi by squaring; any other k takes libm's sin and
+/// cos of k phi. Against eq 11.24 in long double, x, xdot and xddot are within (4 + |k|) ulp of
+/// their scale (tests/test_trajectory.cpp); libm's sin(k phi) would first round k phi, an error
+/// that grows with |k phi|, where the power's grows with |k| only.
 class PerturbedCircle final : public Trajectory {
  public:
   /// The largest |k| whose sine and cosine of k phi come from a power (2 log2 |k| + 1 complex
@@ -78,8 +108,16 @@ class PerturbedCircle final : public Trajectory {
   PerturbedCircle(const PerturbedCircleParams& path, const PhaseParams& phase);
   Eigen::Index dim() const noexcept override { return 2; }
   void evaluate(double t, Vec x, Vec xdot, Vec xddot) const noexcept override;
+  /// The anchor follows phi.
+  void evaluate_tracked(double t, TrajectoryData& data, Vec x, Vec xdot,
+                        Vec xddot) const noexcept override;
 
  private:
+  /// The outputs at phase ph, given (sin phi, cos phi). Defined, and inlined, in
+  /// trajectory.cpp.
+  inline void evaluate_at(const PhaseValue& ph, SinCos phi, Vec x, Vec xdot,
+                          Vec xddot) const noexcept;
+
   PerturbedCircleParams path_;
   PhaseParams phase_;
   double cos_phase0_ = 1.0;  ///< cos phi0
@@ -104,8 +142,16 @@ class Ellipse final : public Trajectory {
   Ellipse(const EllipseParams& path, const PhaseParams& phase);
   Eigen::Index dim() const noexcept override { return 3; }
   void evaluate(double t, Vec x, Vec xdot, Vec xddot) const noexcept override;
+  /// The anchor follows phi.
+  void evaluate_tracked(double t, TrajectoryData& data, Vec x, Vec xdot,
+                        Vec xddot) const noexcept override;
 
  private:
+  /// The outputs at phase ph, given (sin phi, cos phi). Defined, and inlined, in
+  /// trajectory.cpp.
+  inline void evaluate_at(const PhaseValue& ph, SinCos phi, Vec x, Vec xdot,
+                          Vec xddot) const noexcept;
+
   EllipseParams path_;
   PhaseParams phase_;
 };
@@ -133,8 +179,16 @@ class CartesianCircle final : public Trajectory {
   CartesianCircle(const CartesianCircleParams& path, const PhaseParams& phase);
   Eigen::Index dim() const noexcept override { return path_.with_orientation ? 6 : 3; }
   void evaluate(double t, Vec x, Vec xdot, Vec xddot) const noexcept override;
+  /// The anchor follows phi + phi0.
+  void evaluate_tracked(double t, TrajectoryData& data, Vec x, Vec xdot,
+                        Vec xddot) const noexcept override;
 
  private:
+  /// The outputs at phase ph, given (sin(phi + phi0), cos(phi + phi0)). Defined, and inlined,
+  /// in trajectory.cpp.
+  inline void evaluate_at(const PhaseValue& ph, SinCos angle, Vec x, Vec xdot,
+                          Vec xddot) const noexcept;
+
   CartesianCircleParams path_;
   PhaseParams phase_;
   int iu_ = 1, iv_ = 2;  // indices of the plane's axes
