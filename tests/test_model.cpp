@@ -734,6 +734,30 @@ TEST(PlanarArmTest, InertiaByHandAtChapterParameters) {
   }
 }
 
+TEST(PlanarArmTest, ConstantsByHandAtChapterParameters) {
+  // H22 = I2 + m2 lc2^2 = 1.05, H11 at cos q2 = 0: 0.333 + 4 (0.25) + 3 (1) + 1.05 = 5.383,
+  // the elbow coupling m2 l1 lc2 = 1.5, mA = m1 lc1 + m2 l1 = 5, mB = m2 lc2 = 1.5; the
+  // mobile base adds the total mass 5 + 4 + 3 = 12.
+  const planar_arm::Constants k = planar_arm::constants(PlanarArmParams{});
+  EXPECT_NEAR(k.h22, 1.05, 1e-15);
+  EXPECT_NEAR(k.h11_0, 5.383, 4e-15);
+  EXPECT_EQ(k.elbow, 1.5);
+  EXPECT_EQ(k.mA, 5.0);
+  EXPECT_EQ(k.mB, 1.5);
+  const mobile_arm::Constants km = mobile_arm::constants(MobileArmParams{});
+  EXPECT_EQ(km.total_mass, 12.0);
+  EXPECT_EQ(km.arm.h11_0, k.h11_0);
+  // Other parameters, other constants: each field reads its own parameters.
+  PlanarArmParams p;
+  p.m1 = 2.0, p.I1 = 0.1, p.m2 = 1.5, p.I2 = 0.2, p.l1 = 0.8, p.lc1 = 0.3, p.lc2 = 0.4;
+  const planar_arm::Constants k2 = planar_arm::constants(p);
+  EXPECT_NEAR(k2.h22, 0.2 + 1.5 * 0.16, 1e-15);
+  EXPECT_NEAR(k2.h11_0, 0.1 + 2.0 * 0.09 + 1.5 * 0.64 + k2.h22, 4e-15);
+  EXPECT_NEAR(k2.elbow, 1.5 * 0.8 * 0.4, 1e-15);
+  EXPECT_NEAR(k2.mA, 2.0 * 0.3 + 1.5 * 0.8, 1e-15);
+  EXPECT_NEAR(k2.mB, 1.5 * 0.4, 1e-15);
+}
+
 TEST(PlanarArmTest, BiasByHandAtChapterParameters) {
   // Coriolis at q2 = pi/2, h = m2 l1 lc2 = 1.5, qdot = (1, 2):
   //   C1 = -h (2 q1d q2d + q2d^2) = -1.5 (4 + 4) = -12,  C2 = h q1d^2 = 1.5.

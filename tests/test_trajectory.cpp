@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "fused_multiply_add.hpp"
+
 namespace {
 
 using tmtj::Ellipse;
@@ -343,21 +345,29 @@ TEST(Trajectory, TrackedEvaluationFollowsItsAnchorWithinRounding) {
           const std::string where = c.name + " kind " + std::to_string(static_cast<int>(kind)) +
                                     " reading " + std::to_string(static_cast<int>(reading)) +
                                     " k = " + std::to_string(k);
-          if (k == 0) {  // a fresh data: libm's bits
-            ASSERT_EQ(xt, x) << where;
-            ASSERT_EQ(xdt, xd) << where;
-            ASSERT_EQ(xddt, xdd) << where;
+          auto rel = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+            return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, b.cwiseAbs().maxCoeff());
+          };
+          const double angle = evaluate_phase(phase, t).phi + offset;
+          if (k == 0) {
+            // A fresh data: the anchor at the angle with libm's sine and cosine, so the
+            // outputs are evaluate()'s, bit for bit where the build does not fuse
+            // multiply-adds (the two callers inline the same arithmetic, and may fuse it
+            // differently).
+            ASSERT_EQ(data.angle_a, angle) << where;
+            ASSERT_EQ(data.sin_a, std::sin(angle)) << where;
+            ASSERT_EQ(data.cos_a, std::cos(angle)) << where;
+            const double tol = tmtj::test::fused_or(1e-15);
+            ASSERT_LE(rel(xt, x), tol) << where;
+            ASSERT_LE(rel(xdt, xd), tol) << where;
+            ASSERT_LE(rel(xddt, xdd), tol) << where;
           }
           ASSERT_EQ(x2, xt) << where;  // same history, same bits
           ASSERT_EQ(xd2, xdt) << where;
           ASSERT_EQ(xdd2, xddt) << where;
-          const double angle = evaluate_phase(phase, t).phi + offset;
           ASSERT_LE(std::abs(angle - data.angle_a), tmtj::kMaxAngleIncrement) << where;
           if (data.angle_a != before) ++moves;
           if (data.angle_a != angle) ++lagging;
-          auto rel = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-            return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, b.cwiseAbs().maxCoeff());
-          };
           worst = std::max({worst, rel(xt, x), rel(xdt, xd), rel(xddt, xdd)});
         }
         const std::string where = c.name + " kind " + std::to_string(static_cast<int>(kind)) +

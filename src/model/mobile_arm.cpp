@@ -123,40 +123,39 @@ Eigen::Vector3d jdot_qdot(const MobileArmParams& p, const Eigen::Vector3d& q,
 
 namespace {
 
-Eigen::Matrix3d inertia_at(const MobileArmParams& p, const LinkAngles& a) noexcept {
-  const PlanarArmParams& r = p.arm;
+Eigen::Matrix3d inertia_at(const Constants& k, const LinkAngles& a) noexcept {
   // Base-arm coupling: x momentum of the links per unit joint rate, with the first moments
   // mA = m1 lc1 + m2 l1 (about the shoulder) and mB = m2 lc2 (about the elbow).
-  const double mA = r.m1 * r.lc1 + r.m2 * r.l1;
-  const double mB = r.m2 * r.lc2;
+  const double mA = k.arm.mA;
+  const double mB = k.arm.mB;
   const double h12 = -(mA * a.s2 + mB * a.s23);
   const double h13 = -mB * a.s23;
   Eigen::Matrix3d H;
-  H(0, 0) = p.m_base + r.m1 + r.m2;
+  H(0, 0) = k.total_mass;
   H(0, 1) = H(1, 0) = h12;
   H(0, 2) = H(2, 0) = h13;
   // The arm's block is the fixed-base arm's H at (q2, q3).
-  H.bottomRightCorner<2, 2>() = planar_arm::inertia_from_cos(r, a.c3);
+  H.bottomRightCorner<2, 2>() = planar_arm::inertia_from_cos(k.arm, a.c3);
   return H;
 }
 
-EIGEN_ALWAYS_INLINE Eigen::Vector3d bias_at(const MobileArmParams& p, const LinkAngles& a,
-                        const Eigen::Vector3d& qdot) noexcept {
-  const PlanarArmParams& r = p.arm;
+EIGEN_ALWAYS_INLINE Eigen::Vector3d bias_at(const MobileArmParams& p, const Constants& k,
+                                            const LinkAngles& a,
+                                            const Eigen::Vector3d& qdot) noexcept {
   const double q2d = qdot(1);
   const double q3d = qdot(2);
   const double w23 = q2d + q3d;
-  const double mA = r.m1 * r.lc1 + r.m2 * r.l1;
-  const double mB = r.m2 * r.lc2;
+  const double mA = k.arm.mA;
+  const double mB = k.arm.mB;
   // Base: C1 = d/dt(H12) q2d + d/dt(H13) q3d, the links' centripetal x force
   //   -(mA c2 q2d^2 + mB c23 (q2d + q3d)^2). H does not depend on q1, and the Christoffel
   // terms in q1d cancel in rows 2 and 3 (dH12/dq3 = dH13/dq2), so the arm rows keep the
   // fixed-base arm's Coriolis terms with h = m2 l1 lc2 s3.
-  const double h = r.m2 * r.l1 * r.lc2 * a.s3;
+  const double h = k.arm.elbow * a.s3;
   // Gravity G = dV/dq, V = -g . (M (q1, 0) + mA (c2, s2) + mB (c23, s23)), M the total mass.
   const double gx = p.gravity.x();
   const double gy = p.gravity.y();
-  const double total_mass = p.m_base + r.m1 + r.m2;
+  const double total_mass = k.total_mass;
   const double g23 = mB * (gx * a.s23 - gy * a.c23);
   const double g2 = mA * (gx * a.s2 - gy * a.c2) + g23;
   return Eigen::Vector3d(-(mA * a.c2 * q2d * q2d + mB * a.c23 * w23 * w23) - total_mass * gx,
@@ -167,12 +166,12 @@ EIGEN_ALWAYS_INLINE Eigen::Vector3d bias_at(const MobileArmParams& p, const Link
 }  // namespace
 
 Eigen::Matrix3d inertia(const MobileArmParams& p, const Eigen::Vector3d& q) noexcept {
-  return inertia_at(p, LinkAngles(q));
+  return inertia_at(constants(p), LinkAngles(q));
 }
 
 Eigen::Vector3d bias(const MobileArmParams& p, const Eigen::Vector3d& q,
                      const Eigen::Vector3d& qdot) noexcept {
-  return bias_at(p, LinkAngles(q), qdot);
+  return bias_at(p, constants(p), LinkAngles(q), qdot);
 }
 
 namespace {
@@ -182,13 +181,13 @@ void kinematics_at(const MobileArmParams& p, const Eigen::Vector3d& q, const Lin
   t.J = tip_jacobian(p, a);
 }
 
-void all_terms_at(const MobileArmParams& p, const Eigen::Vector3d& q, const Eigen::Vector3d& qdot,
-                  const LinkAngles& a, Terms& t) noexcept {
+void all_terms_at(const MobileArmParams& p, const Constants& k, const Eigen::Vector3d& q,
+                  const Eigen::Vector3d& qdot, const LinkAngles& a, Terms& t) noexcept {
   t.x = tip(p, q, a);
   t.J = tip_jacobian(p, a);
   t.jdot_qdot = jdot_qdot_at(p, a, qdot);
-  t.H = inertia_at(p, a);
-  t.C = bias_at(p, a, qdot);
+  t.H = inertia_at(k, a);
+  t.C = bias_at(p, k, a, qdot);
 }
 }  // namespace
 
@@ -198,7 +197,7 @@ void kinematics(const MobileArmParams& p, const Eigen::Vector3d& q, Terms& t) no
 
 void all_terms(const MobileArmParams& p, const Eigen::Vector3d& q, const Eigen::Vector3d& qdot,
                Terms& t) noexcept {
-  all_terms_at(p, q, qdot, LinkAngles(q), t);
+  all_terms_at(p, constants(p), q, qdot, LinkAngles(q), t);
 }
 
 double potential_energy(const MobileArmParams& p, const Eigen::Vector3d& q) noexcept {
@@ -214,7 +213,10 @@ double potential_energy(const MobileArmParams& p, const Eigen::Vector3d& q) noex
 
 }  // namespace mobile_arm
 
-MobileArm::MobileArm(const MobileArmParams& params) : p_(params) { p_.validate(); }
+MobileArm::MobileArm(const MobileArmParams& params) : p_(params) {
+  p_.validate();
+  k_ = mobile_arm::constants(p_);
+}
 
 // The per-state calls take their sines and cosines from data's tracked anchor (model.hpp).
 
@@ -233,14 +235,14 @@ void MobileArm::jdot_qdot(const ConstVec& q, const ConstVec& qdot, ModelData& da
 void MobileArm::dynamics(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept {
   // One set of sines and cosines serves both H and C.
   const LinkAngles a = tracked_angles(q, data);
-  data.H = mobile_arm::inertia_at(p_, a);
-  data.C = mobile_arm::bias_at(p_, a, Eigen::Vector3d(qdot(0), qdot(1), qdot(2)));
+  data.H = mobile_arm::inertia_at(k_, a);
+  data.C = mobile_arm::bias_at(p_, k_, a, Eigen::Vector3d(qdot(0), qdot(1), qdot(2)));
 }
 
 void MobileArm::all_terms(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept {
   // kinematics(), jdot_qdot() and dynamics() on one set of sines and cosines.
   mobile_arm::Terms t;
-  mobile_arm::all_terms_at(p_, Eigen::Vector3d(q(0), q(1), q(2)),
+  mobile_arm::all_terms_at(p_, k_, Eigen::Vector3d(q(0), q(1), q(2)),
                            Eigen::Vector3d(qdot(0), qdot(1), qdot(2)), tracked_angles(q, data), t);
   detail::store_task_terms<3>(t.x, t.J, data);
   data.jdot_qdot = t.jdot_qdot;
@@ -258,10 +260,10 @@ void MobileArm::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const 
   // definite (the kinetic energy of a system of positive masses), so adj(H) is symmetric:
   // six cofactors; and it is well conditioned for the chapter's parameters.
   const LinkAngles a(detail::anchored_sincos(data, 1, q(1)), detail::anchored_sincos(data, 2, q(2)));
-  const Eigen::Matrix3d H = mobile_arm::inertia_at(p_, a);
+  const Eigen::Matrix3d H = mobile_arm::inertia_at(k_, a);
   const Eigen::Vector3d r =
       Eigen::Vector3d(tau(0), tau(1), tau(2)) -
-      mobile_arm::bias_at(p_, a, Eigen::Vector3d(qdot(0), qdot(1), qdot(2)));
+      mobile_arm::bias_at(p_, k_, a, Eigen::Vector3d(qdot(0), qdot(1), qdot(2)));
   const double h11 = H(0, 0), h12 = H(0, 1), h13 = H(0, 2), h22 = H(1, 1), h23 = H(1, 2),
                h33 = H(2, 2);
   const double c11 = h22 * h33 - h23 * h23, c12 = h13 * h23 - h12 * h33,

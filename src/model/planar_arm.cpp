@@ -128,28 +128,29 @@ Eigen::Vector2d jdot_qdot(const PlanarArmParams& p, const Eigen::Vector2d& q,
 namespace {
 
 /// Coriolis and centripetal torques; they depend on q only through s2 = sin q2.
-EIGEN_ALWAYS_INLINE Eigen::Vector2d coriolis_at(const PlanarArmParams& p, double s2, const Eigen::Vector2d& qdot) noexcept {
+EIGEN_ALWAYS_INLINE Eigen::Vector2d coriolis_at(const Constants& k, double s2,
+                                                const Eigen::Vector2d& qdot) noexcept {
   const double q1d = qdot(0);
   const double q2d = qdot(1);
   // h = m2 l1 lc2 s2 (= -dH12/dq2):  C1 = -h (2 q1d q2d + q2d^2),  C2 = h q1d^2
-  const double h = p.m2 * p.l1 * p.lc2 * s2;
+  const double h = k.elbow * s2;
   return Eigen::Vector2d(-h * (2.0 * q1d * q2d + q2d * q2d), h * q1d * q1d);
 }
 
 /// Gravity torques G = dV/dq with V = -g . (mA (c1, s1) + mB (c12, s12)), the first moments
 /// mA = m1 lc1 + m2 l1 and mB = m2 lc2:  d/dq (-g . (c, s)) = gx s - gy c.
-EIGEN_ALWAYS_INLINE Eigen::Vector2d gravity_at(const PlanarArmParams& p, const LinkAngles& a) noexcept {
+EIGEN_ALWAYS_INLINE Eigen::Vector2d gravity_at(const PlanarArmParams& p, const Constants& k,
+                                               const LinkAngles& a) noexcept {
   const double gx = p.gravity.x();
   const double gy = p.gravity.y();
-  const double mA = p.m1 * p.lc1 + p.m2 * p.l1;
-  const double mB = p.m2 * p.lc2;
-  const double g12 = mB * (gx * a.s12 - gy * a.c12);
-  return Eigen::Vector2d(mA * (gx * a.s1 - gy * a.c1) + g12, g12);
+  const double g12 = k.mB * (gx * a.s12 - gy * a.c12);
+  return Eigen::Vector2d(k.mA * (gx * a.s1 - gy * a.c1) + g12, g12);
 }
 
-EIGEN_ALWAYS_INLINE Eigen::Vector2d bias_at(const PlanarArmParams& p, const LinkAngles& a,
-                        const Eigen::Vector2d& qdot) noexcept {
-  return coriolis_at(p, a.s2, qdot) + gravity_at(p, a);
+EIGEN_ALWAYS_INLINE Eigen::Vector2d bias_at(const PlanarArmParams& p, const Constants& k,
+                                            const LinkAngles& a,
+                                            const Eigen::Vector2d& qdot) noexcept {
+  return coriolis_at(k, a.s2, qdot) + gravity_at(p, k, a);
 }
 
 }  // namespace
@@ -160,7 +161,7 @@ Eigen::Matrix2d inertia(const PlanarArmParams& p, const Eigen::Vector2d& q) noex
 
 Eigen::Vector2d bias(const PlanarArmParams& p, const Eigen::Vector2d& q,
                      const Eigen::Vector2d& qdot) noexcept {
-  return bias_at(p, LinkAngles(q), qdot);
+  return bias_at(p, constants(p), LinkAngles(q), qdot);
 }
 
 namespace {
@@ -169,13 +170,13 @@ void kinematics_at(const PlanarArmParams& p, const LinkAngles& a, Terms& t) noex
   t.J = tip_jacobian(p, a);
 }
 
-void all_terms_at(const PlanarArmParams& p, const LinkAngles& a, const Eigen::Vector2d& qdot,
-                  Terms& t) noexcept {
+void all_terms_at(const PlanarArmParams& p, const Constants& k, const LinkAngles& a,
+                  const Eigen::Vector2d& qdot, Terms& t) noexcept {
   t.x = tip(p, a);
   t.J = tip_jacobian(p, a);
   t.jdot_qdot = jdot_qdot_at(p, a, qdot);
-  t.H = inertia_from_cos(p, a.c2);
-  t.C = bias_at(p, a, qdot);
+  t.H = inertia_from_cos(k, a.c2);
+  t.C = bias_at(p, k, a, qdot);
 }
 }  // namespace
 
@@ -185,20 +186,24 @@ void kinematics(const PlanarArmParams& p, const Eigen::Vector2d& q, Terms& t) no
 
 void all_terms(const PlanarArmParams& p, const Eigen::Vector2d& q, const Eigen::Vector2d& qdot,
                Terms& t) noexcept {
-  all_terms_at(p, LinkAngles(q), qdot, t);
+  all_terms_at(p, constants(p), LinkAngles(q), qdot, t);
 }
 
 double potential_energy(const PlanarArmParams& p, const Eigen::Vector2d& q) noexcept {
   // V = -g . (m1 p_c1 + m2 p_c2) = -g . (mA (c1, s1) + mB (c12, s12))
   const LinkAngles a(q);
-  const double mA = p.m1 * p.lc1 + p.m2 * p.l1;
-  const double mB = p.m2 * p.lc2;
-  return -(p.gravity.x() * (mA * a.c1 + mB * a.c12) + p.gravity.y() * (mA * a.s1 + mB * a.s12));
+  const Constants k = constants(p);
+  return -(p.gravity.x() * (k.mA * a.c1 + k.mB * a.c12) +
+           p.gravity.y() * (k.mA * a.s1 + k.mB * a.s12));
 }
 
 }  // namespace planar_arm
 
-PlanarArm::PlanarArm(const PlanarArmParams& params) : p_(params) { p_.validate(); }
+PlanarArm::PlanarArm(const PlanarArmParams& params) : p_(params) {
+  p_.validate();
+  k_ = planar_arm::constants(p_);
+  gravity_ = has_gravity(p_);
+}
 
 // The per-state calls take their sines and cosines from data's tracked anchor (model.hpp).
 
@@ -216,14 +221,14 @@ void PlanarArm::jdot_qdot(const ConstVec& q, const ConstVec& qdot, ModelData& da
 void PlanarArm::dynamics(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept {
   // One set of sines and cosines serves both H and C.
   const LinkAngles a = tracked_angles(q, data);
-  data.H = planar_arm::inertia_from_cos(p_, a.c2);
-  data.C = planar_arm::bias_at(p_, a, Eigen::Vector2d(qdot(0), qdot(1)));
+  data.H = planar_arm::inertia_from_cos(k_, a.c2);
+  data.C = planar_arm::bias_at(p_, k_, a, Eigen::Vector2d(qdot(0), qdot(1)));
 }
 
 void PlanarArm::all_terms(const ConstVec& q, const ConstVec& qdot, ModelData& data) const noexcept {
   // kinematics(), jdot_qdot() and dynamics() on one set of sines and cosines.
   planar_arm::Terms t;
-  planar_arm::all_terms_at(p_, tracked_angles(q, data), Eigen::Vector2d(qdot(0), qdot(1)), t);
+  planar_arm::all_terms_at(p_, k_, tracked_angles(q, data), Eigen::Vector2d(qdot(0), qdot(1)), t);
   detail::store_task_terms<2>(t.x, t.J, data);
   data.jdot_qdot = t.jdot_qdot;
   data.H = t.H;
@@ -238,14 +243,14 @@ void PlanarArm::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const 
   Eigen::Matrix2d H;
   Eigen::Vector2d C;
   // Sines and cosines from data's anchor near it (anchor_trig()), else from libm.
-  if (has_gravity(p_)) {
+  if (gravity_) {
     const LinkAngles a(detail::anchored_sincos(data, 0, q(0)), detail::anchored_sincos(data, 1, q(1)));
-    H = planar_arm::inertia_from_cos(p_, a.c2);
-    C = planar_arm::bias_at(p_, a, qd);
+    H = planar_arm::inertia_from_cos(k_, a.c2);
+    C = planar_arm::bias_at(p_, k_, a, qd);
   } else {
     const SinCos a2 = detail::anchored_sincos(data, 1, q(1));
-    H = planar_arm::inertia_from_cos(p_, a2.c);
-    C = planar_arm::coriolis_at(p_, a2.s, qd);
+    H = planar_arm::inertia_from_cos(k_, a2.c);
+    C = planar_arm::coriolis_at(k_, a2.s, qd);
   }
   // qddot = H^-1 (tau - C) by the 2 x 2 inverse, H^-1 = [h22 -h12; -h12 h11] / det: one
   // division where a Cholesky solve chains two square roots and five divisions (the step's
@@ -264,7 +269,7 @@ void PlanarArm::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const 
 
 void PlanarArm::anchor_trig(const ConstVec& q, ModelData& data) const noexcept {
   // forward_dynamics() reads q1's sine and cosine only with gravity.
-  if (has_gravity(p_)) detail::set_anchor(data, 0, q(0));
+  if (gravity_) detail::set_anchor(data, 0, q(0));
   detail::set_anchor(data, 1, q(1));
 }
 

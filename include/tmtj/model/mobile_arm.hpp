@@ -37,6 +37,21 @@ struct Terms {
   Eigen::Matrix3d H;          ///< (3 x 3) joint-space inertia H(q)
   Eigen::Vector3d C;          ///< (3 x 1) C(q, qdot), N, N m, N m
 };
+/// The parts of H and C that depend on the parameters alone, as planar_arm::Constants: a
+/// `MobileArm` forms them once, the free functions on each call, by the same expressions.
+struct Constants {
+  planar_arm::Constants arm;  ///< the arm's (mA, mB, the elbow coupling, its H block)
+  double total_mass = 0.0;    ///< m_base + m1 + m2: H11, kg
+};
+
+/// The parameters' constants (see `Constants`).
+inline Constants constants(const MobileArmParams& p) noexcept {
+  Constants k;
+  k.arm = planar_arm::constants(p.arm);
+  k.total_mass = p.m_base + p.arm.m1 + p.arm.m2;
+  return k;
+}
+
 /// t.x and t.J from one set of sines and cosines (the other fields are left as they are);
 /// the same bits as position() and jacobian().
 void kinematics(const MobileArmParams& p, const Eigen::Vector3d& q, Terms& t) noexcept;
@@ -92,6 +107,7 @@ class MobileArm final : public Model {
 
  private:
   MobileArmParams p_;
+  mobile_arm::Constants k_;  ///< p_'s constants, formed once
 };
 
 }  // namespace tmtj

@@ -61,19 +61,47 @@ Eigen::Vector2d jdot_qdot(const PlanarArmParams& p, const Eigen::Vector2d& q,
                           const Eigen::Vector2d& qdot) noexcept;
 /// (2 x 2) joint-space inertia H(q), kg m^2.
 Eigen::Matrix2d inertia(const PlanarArmParams& p, const Eigen::Vector2d& q) noexcept;
+/// The parts of H and C that depend on the parameters alone. A `PlanarArm` (and a
+/// `MobileArm`, for its arm) forms them once, at construction; the free functions form them
+/// on each call, by the same expressions in the same order, so both give the same bits.
+struct Constants {
+  double h22 = 0.0;    ///< I2 + m2 lc2^2: H22, link 2 about joint 2, kg m^2
+  double h11_0 = 0.0;  ///< I1 + m1 lc1^2 + m2 l1^2 + h22: H11 less its elbow term, kg m^2
+  double elbow = 0.0;  ///< m2 l1 lc2: the elbow coupling, in H (times cos q2) and C (times
+                       ///< sin q2), kg m^2
+  double mA = 0.0;     ///< m1 lc1 + m2 l1: both links' first moment about joint 1, kg m
+  double mB = 0.0;     ///< m2 lc2: link 2's first moment about joint 2, kg m
+};
+
+/// The parameters' constants (see `Constants`).
+inline Constants constants(const PlanarArmParams& p) noexcept {
+  Constants k;
+  k.h22 = p.I2 + p.m2 * p.lc2 * p.lc2;
+  k.h11_0 = p.I1 + p.m1 * p.lc1 * p.lc1 + p.m2 * p.l1 * p.l1 + k.h22;
+  k.elbow = p.m2 * p.l1 * p.lc2;
+  k.mA = p.m1 * p.lc1 + p.m2 * p.l1;
+  k.mB = p.m2 * p.lc2;
+  return k;
+}
+
 /// (2 x 2) H from c2 = cos q2 alone (H depends on q only through it), kg m^2. Inline: the
 /// plant's RK4 stages call it, and a call returns H through memory.
-inline Eigen::Matrix2d inertia_from_cos(const PlanarArmParams& p, double c2) noexcept {
+inline Eigen::Matrix2d inertia_from_cos(const Constants& k, double c2) noexcept {
   // H22 = I2 + m2 lc2^2 (link 2 about joint 2); the elbow term m2 l1 lc2 c2 couples the links.
-  const double h22 = p.I2 + p.m2 * p.lc2 * p.lc2;
-  const double e = p.m2 * p.l1 * p.lc2 * c2;
-  const double h11 = p.I1 + p.m1 * p.lc1 * p.lc1 + p.m2 * p.l1 * p.l1 + h22 + 2.0 * e;
-  const double h12 = h22 + e;
+  const double e = k.elbow * c2;
+  const double h11 = k.h11_0 + 2.0 * e;
+  const double h12 = k.h22 + e;
   Eigen::Matrix2d H;
   H << h11, h12,
-       h12, h22;
+       h12, k.h22;
   return H;
 }
+
+/// inertia_from_cos() with the constants formed from p.
+inline Eigen::Matrix2d inertia_from_cos(const PlanarArmParams& p, double c2) noexcept {
+  return inertia_from_cos(constants(p), c2);
+}
+
 /// (2 x 1) C(q, qdot): Coriolis, centripetal and gravity torques, N m.
 Eigen::Vector2d bias(const PlanarArmParams& p, const Eigen::Vector2d& q,
                      const Eigen::Vector2d& qdot) noexcept;
@@ -114,6 +142,8 @@ class PlanarArm final : public Model {
 
  private:
   PlanarArmParams p_;
+  planar_arm::Constants k_;  ///< p_'s constants, formed once
+  bool gravity_ = false;     ///< whether gravity acts in the plane (H and C then read q1)
 };
 
 }  // namespace tmtj
