@@ -10,15 +10,19 @@
 #   --min-time S      minimum time per repetition, seconds (default 0.2)
 #   --filter REGEX    only the one-thread benchmarks matching REGEX (default: all of them)
 #   --no-batch        skip the batches over 1 and 2 threads
-#   --rt              run under SCHED_FIFO (chrt -f 1, needs root) and pin the one-thread
-#                     benchmarks to the last CPU (taskset), so other processes cannot preempt
-#                     them; the batch benchmarks run unpinned (they use both cores)
+#   --rt              also run under SCHED_FIFO (chrt -f 1, needs root), so other processes
+#                     cannot preempt the benchmarks
+#   --no-pin          do not pin (by default the one-thread benchmarks and the batches'
+#                     one-thread cases run pinned to the last CPU with taskset, as the
+#                     side-by-side comparisons in docs/performance.md are; the two-thread
+#                     batches always run unpinned: they use both cores)
 #   --no-build        use the existing binary
 #   --no-doc          do not regenerate docs/performance.md
 #   --json-dir DIR    where the JSON goes (default: the build directory)
 #
-# Two runs, two JSON files: the one-thread benchmarks (bench-single.json) and the batches
-# over 1 and 2 threads (bench-batch.json). The doc generator reads both.
+# Two JSON files: the one-thread benchmarks (bench-single.json) and the batches over 1 and
+# 2 threads (bench-batch.json: the one-thread and the two-thread cases run separately, so
+# that the first can be pinned, then merged). The doc generator reads both.
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -28,6 +32,7 @@ reps=10
 min_time=0.2
 filter=""
 rt=0
+pin=1
 do_build=1
 do_doc=1
 do_batch=1
@@ -40,11 +45,12 @@ while [[ $# -gt 0 ]]; do
     --min-time) min_time="$2"; shift 2 ;;
     --filter) filter="$2"; shift 2 ;;
     --rt) rt=1; shift ;;
+    --no-pin) pin=0; shift ;;
     --no-build) do_build=0; shift ;;
     --no-doc) do_doc=0; shift ;;
     --no-batch) do_batch=0; shift ;;
     --json-dir) json_dir="$2"; shift 2 ;;
-    -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,28p' "$0"; exit 0 ;;
     *) echo "bench.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -62,18 +68,30 @@ bin="$build_dir/bench/tmtj_bench"
 
 prefix_single=()
 prefix_batch=()
-mode="plain (no priority change and no pinning)"
+mode_parts=()
 if [[ $rt -eq 1 ]]; then
   if [[ $(id -u) -eq 0 ]] && command -v chrt >/dev/null; then
-    last_cpu=$(( $(nproc) - 1 ))
-    prefix_single=(chrt -f 1 taskset -c "$last_cpu")
+    prefix_single=(chrt -f 1)
     prefix_batch=(chrt -f 1)
-    mode="SCHED_FIFO priority 1 (chrt -f 1); one-thread benchmarks pinned to CPU $last_cpu"
+    mode_parts+=("SCHED_FIFO priority 1 (chrt -f 1)")
   else
-    echo "bench.sh: --rt needs root and chrt; running plain" >&2
+    echo "bench.sh: --rt needs root and chrt; running at normal priority" >&2
   fi
 fi
+if [[ $pin -eq 1 ]]; then
+  if command -v taskset >/dev/null; then
+    last_cpu=$(( $(nproc) - 1 ))
+    prefix_single+=(taskset -c "$last_cpu")
+    mode_parts+=("one-thread benchmarks and the batches' one-thread cases pinned to CPU $last_cpu (taskset); the two-thread batches unpinned")
+  else
+    echo "bench.sh: taskset not found; running unpinned" >&2
+  fi
+fi
+mode=""
+for part in "${mode_parts[@]}"; do mode="${mode:+$mode; }$part"; done
+mode="${mode:-plain (no priority change and no pinning)}"
 
+# (Google Benchmark splits the context at commas: the mode has none.)
 common=(--benchmark_repetitions="$reps" --benchmark_report_aggregates_only=true
         --benchmark_min_time="$min_time" --benchmark_out_format=json
         --benchmark_context=tmtj_run_mode="$mode")
@@ -84,9 +102,23 @@ echo "== one-thread benchmarks ($reps repetitions) =="
   --benchmark_out="$json_dir/bench-single.json"
 jsons=("$json_dir/bench-single.json")
 if [[ $do_batch -eq 1 ]]; then
-  echo "== batches over 1 and 2 threads ($reps repetitions) =="
-  "${prefix_batch[@]}" "$bin" "${common[@]}" --benchmark_filter='^batch/' \
-    --benchmark_out="$json_dir/bench-batch.json"
+  echo "== batches on 1 thread, then on 2 ($reps repetitions) =="
+  "${prefix_single[@]}" "$bin" "${common[@]}" --benchmark_filter='^batch/.*/threads:1/' \
+    --benchmark_out="$json_dir/bench-batch-1.json"
+  "${prefix_batch[@]}" "$bin" "${common[@]}" --benchmark_filter='^batch/.*/threads:2/' \
+    --benchmark_out="$json_dir/bench-batch-2.json"
+  # One file, the two runs' benchmarks in order (the first run's context).
+  python3 - "$json_dir/bench-batch-1.json" "$json_dir/bench-batch-2.json" \
+    "$json_dir/bench-batch.json" <<'PY'
+import json, sys
+with open(sys.argv[1], encoding="utf-8") as f:
+    merged = json.load(f)
+with open(sys.argv[2], encoding="utf-8") as f:
+    merged["benchmarks"] += json.load(f)["benchmarks"]
+with open(sys.argv[3], "w", encoding="utf-8") as f:
+    json.dump(merged, f, indent=1)
+PY
+  rm -f "$json_dir/bench-batch-1.json" "$json_dir/bench-batch-2.json"
   jsons+=("$json_dir/bench-batch.json")
 fi
 
