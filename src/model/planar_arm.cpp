@@ -42,8 +42,8 @@ void require_within(const char* field, double lc, const char* l_field, double l)
     reject(field, lc, std::string("must be in [0, ") + l_field + " = " + format_value(l) + "]");
 }
 
-/// Whether gravity acts in the plane: only then do H and C read q1 (forward_dynamics(),
-/// anchor_trig()).
+/// Whether gravity acts in the plane: only then do H and C read q1. PlanarArm keeps it
+/// (`gravity_`) for forward_dynamics() and anchor_trig().
 bool has_gravity(const PlanarArmParams& p) noexcept {
   return p.gravity.x() != 0.0 || p.gravity.y() != 0.0;
 }

@@ -70,8 +70,9 @@ class Trajectory {
   /// angle is within 1/16 rad of it, else from libm, and then the anchor moves to the angle
   /// (follow_anchor(), angle_increment.hpp). Within 2^-52 of libm's sine and cosine, so the
   /// outputs are within a few ulp of evaluate()'s (tests/test_trajectory.cpp); the same
-  /// history of calls gives the same bits. The chapter's loop (dt = 0.01 s, phidot <= 3 rad/s)
-  /// moves the angle by 0.03 rad at most per call, so an anchor serves two calls or more.
+  /// history of calls gives the same bits. The chapter's loop (dt = 0.01 s, phidot up to about
+  /// 3.3 rad/s with the product reading of eq 11.26) moves the angle by at most 0.033 rad per
+  /// call, so an anchor serves one call after its own or more.
   /// This default, for a trajectory without an angle to follow, is evaluate().
   virtual void evaluate_tracked(double t, TrajectoryData& data, Vec x, Vec xdot,
                                 Vec xddot) const noexcept {
