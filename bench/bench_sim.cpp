@@ -158,8 +158,8 @@ void bench_closed_loop(benchmark::State& state, int experiment, Law l) {
 }
 
 /// Fixed-size reference: the fixed-base arm's loop with only its arithmetic. The same
-/// functions as the library's loop (PlanarArm's kinematics and forward dynamics, called on the
-/// concrete final class, so not through the Model interface; TmtjLaw<2, 2> itself, not the
+/// functions as the library's loop (PlanarArm's kinematics and forward_dynamics_fixed(),
+/// called on the concrete final class, so not through the Model interface; TmtjLaw<2, 2> itself, not the
 /// Controller; the same RK4 and energy state; the same trajectory), with everything that is
 /// not arithmetic removed: no log, no noise or disturbance branches, no run-time sizes. The
 /// gap between this and closedloop/fixed_base/tmtj is what the Simulation's bookkeeping costs.
@@ -184,8 +184,7 @@ void bench_closed_loop_ref(benchmark::State& state) {
     TrajectoryData desired;  // as the Simulation holds
     auto f = [&](double, const V5& s, V5& d) noexcept {
       const V2 q = s.head<2>(), qd = s.segment<2>(2);
-      V2 qdd;
-      arm.forward_dynamics(q, qd, qa, data, qdd);
+      const V2 qdd = arm.forward_dynamics_fixed(q, qd, qa, data);  // as ClosedFormRk4Plant
       d << qd, qdd, (qa.array() * qd.array()).abs().sum();
     };
     BasicRk4Workspace<V5> ws;

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "fused_multiply_add.hpp"
 #include "tmtj/control/controller.hpp"
 #include "tmtj/control/joint_terms.hpp"
 #include "tmtj/model/angle_increment.hpp"
@@ -216,20 +217,40 @@ TEST(Plant, ClosedFormPlantOneStepIsRk4OfTheModel) {
   EXPECT_LT((y - expected).cwiseAbs().maxCoeff(), 1e-14);
 }
 
+/// The closed-form models the plant tests spin up: the chapter's arm, its vertical variant
+/// (gravity), the mobile manipulator.
+struct ClosedFormModels {
+  tmtj::PlanarArm planar;
+  tmtj::PlanarArm vertical{[] {
+    tmtj::PlanarArmParams p;
+    p.gravity = Eigen::Vector2d(0.0, -9.81);
+    return p;
+  }()};
+  tmtj::MobileArm mobile;
+  std::vector<const tmtj::Model*> all() const { return {&planar, &vertical, &mobile}; }
+  std::string label(const tmtj::Model* m) const {
+    return std::string(m->name()) + (m == &vertical ? " with gravity" : "");
+  }
+};
+
+/// A spin-up's start y = (q, qdot, E) ((2n + 1) x 1): q from 0.3 to 1.1 rad, qdot from 0.5
+/// to -0.7 rad/s, E = 0.
+VectorXd spin_up_start(Index n) {
+  VectorXd y = VectorXd::Zero(2 * n + 1);
+  y.head(n) = VectorXd::LinSpaced(n, 0.3, 1.1);
+  y.segment(n, n) = VectorXd::LinSpaced(n, 0.5, -0.7);
+  return y;
+}
+
 TEST(Plant, ClosedFormPlantKeepsItsAnchorAcrossStepsWithinRounding) {
   // The plant keeps its trigonometric anchor from step to step while the angles stay near it
   // and sets it anew only when a step would leave the series' range (plant.cpp): 400 steps
   // against a hand-rolled RK4 on libm's sines and cosines (a ModelData without anchor
   // fields), under a constant command that spins the arm up until a step moves the angles
   // by more than the range (1/16 rad). Each model's anchored joints move by several rad.
-  tmtj::PlanarArmParams gravity;
-  gravity.gravity = Eigen::Vector2d(0.0, -9.81);
-  const tmtj::PlanarArm planar, vertical(gravity);
-  const tmtj::MobileArm mobile;
-  for (const tmtj::Model* m : {static_cast<const tmtj::Model*>(&planar),
-                               static_cast<const tmtj::Model*>(&vertical),
-                               static_cast<const tmtj::Model*>(&mobile)}) {
-    SCOPED_TRACE(std::string(m->name()) + (m == &vertical ? " with gravity" : ""));
+  const ClosedFormModels models;
+  for (const tmtj::Model* m : models.all()) {
+    SCOPED_TRACE(models.label(m));
     const Index n = m->dof();
     tmtj::ClosedFormRk4Plant plant(*m);
     tmtj::ModelData bare;  // no anchor fields: libm at every stage
@@ -243,9 +264,7 @@ TEST(Plant, ClosedFormPlantKeepsItsAnchorAcrossStepsWithinRounding) {
       dy(2 * n) = (Q.array() * y.segment(n, n).array()).abs().sum();
       return dy;
     };
-    VectorXd y0 = VectorXd::Zero(2 * n + 1);
-    y0.head(n) = VectorXd::LinSpaced(n, 0.3, 1.1);
-    y0.segment(n, n) = VectorXd::LinSpaced(n, 0.5, -0.7);
+    const VectorXd y0 = spin_up_start(n);
     const double h = 0.01;
     VectorXd expected = y0, y = y0;
     double largest_step = 0.0;
@@ -264,38 +283,98 @@ TEST(Plant, ClosedFormPlantKeepsItsAnchorAcrossStepsWithinRounding) {
   }
 }
 
+/// A model that hands every call to another through the `Model` interface: of no concrete
+/// type the plant knows, so ClosedFormRk4Plant takes its generic path for it.
+class Forwarding : public tmtj::Model {
+ public:
+  explicit Forwarding(const tmtj::Model& inner) : inner_(inner) {}
+  std::string_view name() const noexcept override { return "forwarding"; }
+  Index dof() const noexcept override { return inner_.dof(); }
+  Index task_dim() const noexcept override { return inner_.task_dim(); }
+  Index position_dim() const noexcept override { return inner_.position_dim(); }
+  std::vector<std::string> joint_names() const override { return inner_.joint_names(); }
+  std::vector<std::string> task_names() const override { return inner_.task_names(); }
+  bool joint_is_prismatic(Index i) const noexcept override { return inner_.joint_is_prismatic(i); }
+  tmtj::ModelData make_data() const override { return inner_.make_data(); }
+  void kinematics(const ConstVec& q, tmtj::ModelData& d) const noexcept override {
+    inner_.kinematics(q, d);
+  }
+  void jdot_qdot(const ConstVec& q, const ConstVec& qd, tmtj::ModelData& d) const noexcept override {
+    inner_.jdot_qdot(q, qd, d);
+  }
+  void dynamics(const ConstVec& q, const ConstVec& qd, tmtj::ModelData& d) const noexcept override {
+    inner_.dynamics(q, qd, d);
+  }
+  void forward_dynamics(const ConstVec& q, const ConstVec& qd, const ConstVec& tau,
+                        tmtj::ModelData& d, Eigen::Ref<VectorXd> qdd) const noexcept override {
+    inner_.forward_dynamics(q, qd, tau, d, qdd);
+  }
+  void anchor_trig(const ConstVec& q, tmtj::ModelData& d) const noexcept override {
+    inner_.anchor_trig(q, d);
+  }
+  double potential_energy(const ConstVec& q) const noexcept override {
+    return inner_.potential_energy(q);
+  }
+
+ private:
+  const tmtj::Model& inner_;
+};
+
+TEST(Plant, TheChaptersRobotsDirectPathGivesTheInterfacesBits) {
+  // On PlanarArm and MobileArm the plant's stages call forward_dynamics_fixed() on the
+  // concrete model; through any other Model, forward_dynamics() via the interface. Both
+  // paths, 400 steps under a command that spins the joints through many anchors: the same
+  // bits (within rounding where the build contracts multiply-adds: the two callers are
+  // compiled apart). Also the model's own two entry points agree.
+  const ClosedFormModels models;
+  for (const tmtj::Model* m : models.all()) {
+    SCOPED_TRACE(models.label(m));
+    const Index n = m->dof();
+    const Forwarding generic(*m);
+    tmtj::ClosedFormRk4Plant direct_plant(*m), generic_plant(generic);
+    const VectorXd Q = VectorXd::LinSpaced(n, 3.0, -1.0);
+    VectorXd y = spin_up_start(n), z = y;
+    const double tol = tmtj::test::fused_or(1e-12);
+    for (int k = 0; k < 400; ++k) {
+      ASSERT_TRUE(direct_plant.advance(y, Q, k * 0.01, 0.01, 1)) << "step " << k;
+      ASSERT_TRUE(generic_plant.advance(z, Q, k * 0.01, 0.01, 1)) << "step " << k;
+      ASSERT_LE((y - z).cwiseAbs().maxCoeff(), tol * (1.0 + y.cwiseAbs().maxCoeff())) << "step " << k;
+    }
+    EXPECT_GT(y.head(n).cwiseAbs().maxCoeff(), 2.0);  // the joints moved through many anchors
+
+    // forward_dynamics_fixed() and forward_dynamics() at the same state and anchor.
+    tmtj::ModelData d = m->make_data();
+    m->anchor_trig(y.head(n), d);
+    VectorXd through_interface(n);
+    m->forward_dynamics(y.head(n), y.segment(n, n), Q, d, through_interface);
+    VectorXd fixed(n);
+    if (n == 2)
+      fixed = dynamic_cast<const tmtj::PlanarArm&>(*m).forward_dynamics_fixed(y.head<2>(), y.segment<2>(2), Q.head<2>(), d);
+    else
+      fixed = models.mobile.forward_dynamics_fixed(y.head<3>(), y.segment<3>(3), Q.head<3>(), d);
+    EXPECT_LE((fixed - through_interface).cwiseAbs().maxCoeff(),
+              tmtj::test::fused_or(1e-12) * (1.0 + fixed.cwiseAbs().maxCoeff()));
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // The model's task error drives the loop.
 
 /// PlanarArm with a scaled task error e = 2 (x_des - x): shows the simulator asks the model.
-class ScaledErrorArm final : public tmtj::Model {
+class ScaledErrorArm final : public Forwarding {
  public:
+  ScaledErrorArm() : Forwarding(arm()) {}
   std::string_view name() const noexcept override { return "scaled_error_arm"; }
-  Index dof() const noexcept override { return 2; }
-  Index task_dim() const noexcept override { return 2; }
-  Index position_dim() const noexcept override { return 2; }
-  std::vector<std::string> joint_names() const override { return arm_.joint_names(); }
-  std::vector<std::string> task_names() const override { return arm_.task_names(); }
-  bool joint_is_prismatic(Index i) const noexcept override { return arm_.joint_is_prismatic(i); }
-  void kinematics(const ConstVec& q, tmtj::ModelData& d) const noexcept override {
-    arm_.kinematics(q, d);
-  }
-  void jdot_qdot(const ConstVec& q, const ConstVec& qd, tmtj::ModelData& d) const noexcept override {
-    arm_.jdot_qdot(q, qd, d);
-  }
-  void dynamics(const ConstVec& q, const ConstVec& qd, tmtj::ModelData& d) const noexcept override {
-    arm_.dynamics(q, qd, d);
-  }
-  double potential_energy(const ConstVec& q) const noexcept override {
-    return arm_.potential_energy(q);
-  }
   void task_error(const ConstVec& x_des, const ConstVec& x,
                   Eigen::Ref<VectorXd> e) const noexcept override {
     e = 2.0 * (x_des - x);
   }
 
  private:
-  tmtj::PlanarArm arm_;
+  static const tmtj::PlanarArm& arm() {
+    static const tmtj::PlanarArm a;
+    return a;
+  }
 };
 
 TEST(TaskError, DefaultIsTheDifference) {

@@ -250,8 +250,9 @@ void MobileArm::all_terms(const ConstVec& q, const ConstVec& qdot, ModelData& da
   data.C = t.C;
 }
 
-void MobileArm::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const ConstVec& tau,
-                                 ModelData& data, Eigen::Ref<Eigen::VectorXd> qddot) const noexcept {
+Eigen::Vector3d MobileArm::forward_dynamics_fixed(const Eigen::Vector3d& q, const Eigen::Vector3d& qdot,
+                                                  const Eigen::Vector3d& tau,
+                                                  const ModelData& data) const noexcept {
   // H and C from one set of sines and cosines (from data's anchor near it, anchor_trig(),
   // else from libm), then qddot = adj(H) (tau - C) / det H: one division, where a Cholesky
   // solve chains three square roots and six divisions. adj(H) r is formed beside det H and
@@ -261,9 +262,7 @@ void MobileArm::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const 
   // six cofactors; and it is well conditioned for the chapter's parameters.
   const LinkAngles a(detail::anchored_sincos(data, 1, q(1)), detail::anchored_sincos(data, 2, q(2)));
   const Eigen::Matrix3d H = mobile_arm::inertia_at(k_, a);
-  const Eigen::Vector3d r =
-      Eigen::Vector3d(tau(0), tau(1), tau(2)) -
-      mobile_arm::bias_at(p_, k_, a, Eigen::Vector3d(qdot(0), qdot(1), qdot(2)));
+  const Eigen::Vector3d r = tau - mobile_arm::bias_at(p_, k_, a, qdot);
   const double h11 = H(0, 0), h12 = H(0, 1), h13 = H(0, 2), h22 = H(1, 1), h23 = H(1, 2),
                h33 = H(2, 2);
   const double c11 = h22 * h33 - h23 * h23, c12 = h13 * h23 - h12 * h33,
@@ -273,9 +272,16 @@ void MobileArm::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const 
   const Eigen::Vector3d adj_r(c11 * r(0) + c12 * r(1) + c13 * r(2),
                               c12 * r(0) + c22 * r(1) + c23 * r(2),
                               c13 * r(0) + c23 * r(1) + c33 * r(2));
+  return adj_r * inv_det;
+}
+
+void MobileArm::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const ConstVec& tau,
+                                 ModelData& data, Eigen::Ref<Eigen::VectorXd> qddot) const noexcept {
   // Through a fixed-size block: a run-time-sized assignment is copied by three memcpy calls
-  // (head, packets, tail), and the plant's RK4 reads qddot straight back.
-  qddot.head<3>() = adj_r * inv_det;
+  // (head, packets, tail), and a caller reads qddot straight back.
+  qddot.head<3>() = forward_dynamics_fixed(Eigen::Vector3d(q(0), q(1), q(2)),
+                                           Eigen::Vector3d(qdot(0), qdot(1), qdot(2)),
+                                           Eigen::Vector3d(tau(0), tau(1), tau(2)), data);
 }
 
 void MobileArm::anchor_trig(const ConstVec& q, ModelData& data) const noexcept {

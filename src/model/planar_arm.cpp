@@ -235,11 +235,11 @@ void PlanarArm::all_terms(const ConstVec& q, const ConstVec& qdot, ModelData& da
   data.C = t.C;
 }
 
-void PlanarArm::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const ConstVec& tau,
-                                 ModelData& data, Eigen::Ref<Eigen::VectorXd> qddot) const noexcept {
+Eigen::Vector2d PlanarArm::forward_dynamics_fixed(const Eigen::Vector2d& q, const Eigen::Vector2d& qd,
+                                                  const Eigen::Vector2d& tau,
+                                                  const ModelData& data) const noexcept {
   // H and C as dynamics() forms them. Without gravity only the elbow angle enters (H through
   // cos q2, C through sin q2).
-  const Eigen::Vector2d qd(qdot(0), qdot(1));
   Eigen::Matrix2d H;
   Eigen::Vector2d C;
   // Sines and cosines from data's anchor near it (anchor_trig()), else from libm.
@@ -262,9 +262,15 @@ void PlanarArm::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const 
   const double inv_det = 1.0 / (H(0, 0) * H(1, 1) - H(0, 1) * H(0, 1));
   const double a1 = (H(1, 1) * r1 - H(0, 1) * r2) * inv_det;
   const double a2 = (H(0, 0) * r2 - H(0, 1) * r1) * inv_det;
-  // One 2-wide store where the plant's RK4 reads qddot back 2 wide: two scalar stores could
+  // One 2-wide value where the plant's RK4 reads qddot back 2 wide: two scalar stores could
   // not be forwarded to that load (a stall on the step's chain, four times per period).
-  qddot.head<2>() = Eigen::Vector2d(a1, a2);
+  return Eigen::Vector2d(a1, a2);
+}
+
+void PlanarArm::forward_dynamics(const ConstVec& q, const ConstVec& qdot, const ConstVec& tau,
+                                 ModelData& data, Eigen::Ref<Eigen::VectorXd> qddot) const noexcept {
+  qddot.head<2>() = forward_dynamics_fixed(Eigen::Vector2d(q(0), q(1)), Eigen::Vector2d(qdot(0), qdot(1)),
+                                           Eigen::Vector2d(tau(0), tau(1)), data);
 }
 
 void PlanarArm::anchor_trig(const ConstVec& q, ModelData& data) const noexcept {

@@ -101,6 +101,11 @@ class MobileArm final : public Model {
   /// inverse (one division). Reads data's anchor (anchor_trig()), never moves it.
   void forward_dynamics(const ConstVec& q, const ConstVec& qdot, const ConstVec& tau,
                         ModelData& data, Eigen::Ref<Eigen::VectorXd> qddot) const noexcept override;
+  /// forward_dynamics() at fixed size, outside the interface: (3 x 1) qddot (m/s^2, rad/s^2)
+  /// at q (3 x 1; m, rad) and qdot (3 x 1) under tau (3 x 1; N, N m), the same bits. What
+  /// ClosedFormRk4Plant's stages call (no virtual call, no run-time-sized views).
+  Eigen::Vector3d forward_dynamics_fixed(const Eigen::Vector3d& q, const Eigen::Vector3d& qdot,
+                                         const Eigen::Vector3d& tau, const ModelData& data) const noexcept;
   /// Anchors the joint angles forward_dynamics() reads.
   void anchor_trig(const ConstVec& q, ModelData& data) const noexcept override;
   double potential_energy(const ConstVec& q) const noexcept override;

@@ -136,6 +136,11 @@ class PlanarArm final : public Model {
   /// qddot by the 2 x 2 inverse (one division). Reads data's anchor (anchor_trig()), never moves it.
   void forward_dynamics(const ConstVec& q, const ConstVec& qdot, const ConstVec& tau,
                         ModelData& data, Eigen::Ref<Eigen::VectorXd> qddot) const noexcept override;
+  /// forward_dynamics() at fixed size, outside the interface: (2 x 1) qddot, rad/s^2, at q
+  /// (2 x 1, rad) and qdot (2 x 1, rad/s) under tau (2 x 1, N m), the same bits. What
+  /// ClosedFormRk4Plant's stages call (no virtual call, no run-time-sized views).
+  Eigen::Vector2d forward_dynamics_fixed(const Eigen::Vector2d& q, const Eigen::Vector2d& qdot,
+                                         const Eigen::Vector2d& tau, const ModelData& data) const noexcept;
   /// Anchors the joint angles forward_dynamics() reads.
   void anchor_trig(const ConstVec& q, ModelData& data) const noexcept override;
   double potential_energy(const ConstVec& q) const noexcept override;

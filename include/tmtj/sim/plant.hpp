@@ -25,6 +25,9 @@
 
 namespace tmtj {
 
+class PlanarArm;
+class MobileArm;
+
 class Plant {
  public:
   virtual ~Plant() = default;
@@ -51,7 +54,9 @@ class Plant {
 /// depends on where the anchor was last set, by rounding only: sines and cosines within
 /// 2^-52 of libm's (angle_increment.hpp). A new plant per run gives a run the same bits
 /// every time (the simulator builds one per run). For 2 and 3 joints
-/// the state and the RK4 stages are fixed-size (on the stack, no run-time-size loops). The
+/// the state and the RK4 stages are fixed-size (on the stack, no run-time-size loops), and on
+/// the chapter's two robots (`PlanarArm`, `MobileArm`) the stages call the model's
+/// `forward_dynamics_fixed()` directly, not through the `Model` interface: the same bits. The
 /// model must outlive the plant.
 class ClosedFormRk4Plant final : public Plant {
  public:
@@ -62,16 +67,20 @@ class ClosedFormRk4Plant final : public Plant {
                double t, double dt, int substeps) noexcept override;
  private:
   /// dy/dt = (qdot, H^-1 (Q_a - C), sum |Q_a qdot|) at y ((2n + 1) x 1) with qa = Q_a
-  /// ((n x 1)) held. N: n at compile time (2, 3), or Eigen::Dynamic.
-  template <int N, typename Vec, typename JointVec>
-  void derivative(const Vec& y, const JointVec& qa, Vec& dydt) noexcept;
+  /// ((n x 1)) held, from `model` (model_ as M: Model, or the concrete PlanarArm / MobileArm).
+  /// N: n at compile time (2, 3), or Eigen::Dynamic.
+  template <int N, typename M, typename Vec, typename JointVec>
+  void derivative(const M& model, const Vec& y, const JointVec& qa, Vec& dydt) noexcept;
 
-  /// advance() with a state of compile-time size D = 2n + 1 (or Dynamic).
-  template <int D>
-  bool advance_sized(Eigen::Ref<Eigen::VectorXd> y, const Eigen::Ref<const Eigen::VectorXd>& q_applied,
-                     double t, double h, int substeps) noexcept;
+  /// advance() with a state of compile-time size D = 2n + 1 (or Dynamic), through `model`.
+  template <int D, typename M>
+  bool advance_sized(const M& model, Eigen::Ref<Eigen::VectorXd> y,
+                     const Eigen::Ref<const Eigen::VectorXd>& q_applied, double t, double h,
+                     int substeps) noexcept;
 
   const Model& model_;
+  const PlanarArm* planar_;     // model_ if it is the 2R arm, else null
+  const MobileArm* mobile_;     // model_ if it is the mobile manipulator, else null
   Eigen::Index n_;
   ModelData data_;              // model terms inside the RK4 stages
   Rk4Workspace rk4_;            // stages of the run-time-sized path (n > 3)
