@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <cmath>
 #include <random>
 
+#include "fused_multiply_add.hpp"
 #include "tmtj/control/lu_solver.hpp"
 
 namespace {
@@ -85,6 +87,42 @@ TEST(LuSolver, TwoByTwoMatrixSolveIsItsColumnSolves) {
     EXPECT_LE((x - expected).norm(), 1e-13 * expected.norm() / ref.rcond()) << "trial " << trial;
     EXPECT_LE((a.transpose() * x - b).norm(), 1e-13 * b.norm() / ref.rcond()) << "trial " << trial;
   }
+}
+
+// At N = 3, 4 a matrix right-hand side is solved by a loop in the order of Eigen's blocked
+// kernel for a triangle within one panel (lu_solver.hpp): the bits of Eigen's own
+// `lu.transpose().solve(B)` on the same factors, over well and badly conditioned A, for
+// square and narrower B. (Where the build contracts multiply-adds, the loop and Eigen's
+// kernel are compiled apart and may fuse differently: within rounding then.)
+template <int N>
+void expect_blocked_kernels_bits() {
+  std::mt19937_64 rng(41 + N);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Matrix<double, N, N> a = random_matrix(N, rng, trial % 2 ? 0.0 : 2.0);
+    const Eigen::Matrix<double, N, N> b = random_matrix(N, rng, 0.0);
+    LuSolver<N> lu;
+    lu.compute(a);
+    const Eigen::PartialPivLU<Eigen::Matrix<double, N, N>> ref(a);
+    const Eigen::Matrix<double, N, N> expected = ref.transpose().solve(b);
+    Eigen::Matrix<double, N, N> x;
+    lu.solve_transposed(b, x);
+    const double tol = tmtj::test::fused_or(1e-13) * expected.norm() / ref.rcond();
+    for (Eigen::Index i = 0; i < N; ++i)
+      for (Eigen::Index j = 0; j < N; ++j)
+        ASSERT_LE(std::abs(x(i, j) - expected(i, j)), tol)
+            << "N = " << N << ", trial " << trial << ", (" << i << ", " << j << ")";
+    // Two columns of B: the leftCols(2) scratch, the same bits per column.
+    const Eigen::Matrix<double, N, 2> b2 = b.template leftCols<2>();
+    Eigen::Matrix<double, N, 2> x2;
+    lu.solve_transposed(b2, x2);
+    EXPECT_LE((x2 - x.template leftCols<2>()).cwiseAbs().maxCoeff(), tol) << "N = " << N;
+    EXPECT_LE((a.transpose() * x - b).norm(), 1e-12 * b.norm() / ref.rcond()) << "N = " << N;
+  }
+}
+
+TEST(LuSolver, ThreeAndFourByFourMatrixSolvesHaveTheBlockedKernelsBits) {
+  expect_blocked_kernels_bits<3>();
+  expect_blocked_kernels_bits<4>();
 }
 
 TEST(LuSolver, SingularAndDegenerate) {

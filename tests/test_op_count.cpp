@@ -160,11 +160,13 @@ TEST(LawCounts, ClosedFormsBesideTheChapter) {
       EXPECT_EQ(mt.add, 2 * N * N * N + s2 + 3 * N * N - N);
       EXPECT_EQ(mt.div, N * (N - 1) / 2 + 2 * N * N + N);
     }
-    // MB task space, 3 <= N <= 4 (Eigen's blocked solve, one panel): 2N^3 + s2 + 6N^2 + N.
+    // MB task space, 3 <= N <= 4 (LuSolver's one-panel loop in the blocked kernel's order,
+    // without its 2N^2 products by the unit diagonal's 1 and 2N subtractions of 0):
+    // 2N^3 + s2 + 4N^2 + N / 2N^3 + s2 + 7N^2 - 3N.
     if (n >= 3 && n <= 4) {
       const OpCounts mt = law(CountedLaw::mb_task_space, GainPath::diagonal);
-      EXPECT_EQ(mt.mul, 2 * N * N * N + s2 + 6 * N * N + N);
-      EXPECT_EQ(mt.add, 2 * N * N * N + s2 + 7 * N * N - N);
+      EXPECT_EQ(mt.mul, 2 * N * N * N + s2 + 4 * N * N + N);
+      EXPECT_EQ(mt.add, 2 * N * N * N + s2 + 7 * N * N - 3 * N);
       EXPECT_EQ(mt.div, N * (N - 1) / 2 + 3 * N);
     }
   }

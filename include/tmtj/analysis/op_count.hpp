@@ -299,6 +299,16 @@ inline void trsm(OpCounts& c, std::int64_t N, bool unit_diagonal) {
   }
 }
 
+/// LuSolver's own one-panel loop at 3 <= N <= 4 (lu_solver.hpp): the blocked kernel's
+/// arithmetic without its products by a unit diagonal's 1 and its subtraction of the last
+/// row's empty dot product; N right-hand sides.
+inline void panel_solve(OpCounts& c, std::int64_t N, bool unit_diagonal) {
+  const std::int64_t dots = N * (N - 1) / 2;  // one product and one addition each, per column
+  c.mul += N * (dots + (unit_diagonal ? 0 : N));
+  c.add += N * (dots + (unit_diagonal ? N - 1 : N));
+  if (!unit_diagonal) c.div += N;
+}
+
 inline void lu(OpCounts& c, std::int64_t N) {
   for (std::int64_t k = 0; k < N; ++k) {
     const std::int64_t r = N - k - 1;
@@ -388,6 +398,9 @@ inline OpCounts expected_law_ops(CountedLaw law, int n, GainPath gains, Sizing s
           c.div += 1;
         } else if (sizing == Sizing::fixed && n == 2) {
           for (int col = 0; col < 2; ++col) detail::vsolve(c, N);  // column by column (LuSolver)
+        } else if (sizing == Sizing::fixed && n <= 4) {
+          detail::panel_solve(c, N, false);  // LuSolver's one-panel loop
+          detail::panel_solve(c, N, true);
         } else {
           detail::trsm(c, N, false);
           detail::trsm(c, N, true);

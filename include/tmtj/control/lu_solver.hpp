@@ -81,6 +81,10 @@ class LuSolver {
   }
 
  private:
+  // The smallest panel of Eigen's blocked triangular solver, max(mr, nr) with nr = 4 on every
+  // target: a triangle up to this size is solved in one panel's scalar loop.
+  static constexpr int kOnePanel = 4;
+
   // (U^T)^-1, then (L^T)^-1 in place, then P^T into x: never an in-place permutation.
   template <typename Rhs, typename Tmp, typename Dst>
   void transposed_steps(const Eigen::MatrixBase<Rhs>& b, Tmp&& t,
@@ -98,6 +102,31 @@ class LuSolver {
         auto tj = t.col(j);
         tj = upper_t.solve(b.col(j));
         unit_lower_t.solveInPlace(tj);
+      }
+    } else if constexpr (N >= 3 && N <= kOnePanel && Rhs::ColsAtCompileTime != 1) {
+      // At N = 3, 4 by hand, in the blocked kernel's own order: a triangle this small fits
+      // one of its panels (TriangularSolverMatrix.h, which for every row takes the dot
+      // product with the rows solved before it, from the first on, then subtracts it and
+      // multiplies by the pivot's reciprocal). So the same bits, without the packing and
+      // panel set-up that cost most of MB's task-space step at N = 3.
+      // It skips only the kernel's products by the unit diagonal's 1 and subtractions of 0
+      // (exact either way).
+      const Matrix& lu = lu_.matrixLU();
+      Scalar inv_pivot[N];
+      for (Eigen::Index i = 0; i < N; ++i) inv_pivot[i] = Scalar(1) / lu(i, i);
+      for (Eigen::Index j = 0; j < b.cols(); ++j) {
+        // (U^T)^-1 forward, U^T(i, k) = U(k, i).
+        for (Eigen::Index i = 0; i < N; ++i) {
+          Scalar dot(0);
+          for (Eigen::Index k = 0; k < i; ++k) dot += lu(k, i) * t(k, j);
+          t(i, j) = (b(i, j) - dot) * inv_pivot[i];
+        }
+        // (L^T)^-1 backward, L^T(i, k) = L(k, i), unit diagonal (the last row stays).
+        for (Eigen::Index i = N - 2; i >= 0; --i) {
+          Scalar dot(0);
+          for (Eigen::Index k = i + 1; k < N; ++k) dot += lu(k, i) * t(k, j);
+          t(i, j) = t(i, j) - dot;
+        }
       }
     } else {
       t = upper_t.solve(b);
