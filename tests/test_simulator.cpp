@@ -783,6 +783,25 @@ TEST(LogStorage, AReusedLogGivesTheSameRunAndKeepsItsMemory) {
   ASSERT_TRUE(short_fresh.diverged);
   EXPECT_TRUE(bit_identical(short_fresh.log, short_reused.log));
   EXPECT_TRUE(short_reused.log.q.rightCols(2000).isZero(0.0));
+
+  // At equal sizes too (the memory kept): a full run's values do not show through the
+  // columns a short run never reached.
+  SimResult full = run(s, LawKind::tmtj, SimConfig{});
+  ASSERT_EQ(full.log.samples, 2001);
+  ASSERT_FALSE(full.log.q.rightCols(2000).isZero(0.0));
+  const double* full_memory = full.log.q.data();
+  const SimResult short_same = tmtj::simulate(*s.model, *s.trajectory, c, short_cfg, s.q0,
+                                              s.qdot0, nullptr, std::move(full.log));
+  EXPECT_EQ(short_same.log.q.data(), full_memory);
+  EXPECT_TRUE(bit_identical(short_fresh.log, short_same.log));
+  for (const Eigen::MatrixXd* m : {&short_same.log.q, &short_same.log.qdot, &short_same.log.qdot_meas,
+                                   &short_same.log.x, &short_same.log.x_des, &short_same.log.e,
+                                   &short_same.log.Q_cmd, &short_same.log.Q_applied,
+                                   &short_same.log.F, &short_same.log.Kt})
+    EXPECT_TRUE(m->rightCols(2000).isZero(0.0));
+  EXPECT_TRUE(short_same.log.t.tail(2000).isZero(0.0));
+  EXPECT_TRUE(short_same.log.energy.tail(2000).isZero(0.0));
+  EXPECT_EQ(std::count(short_same.log.status.begin() + 1, short_same.log.status.end(), 0), 2000);
 }
 
 TEST(Seeds, DifferentSeedsGiveDifferentNoise) {
