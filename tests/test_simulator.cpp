@@ -793,15 +793,8 @@ TEST(LogStorage, AReusedLogGivesTheSameRunAndKeepsItsMemory) {
   const SimResult short_same = tmtj::simulate(*s.model, *s.trajectory, c, short_cfg, s.q0,
                                               s.qdot0, nullptr, std::move(full.log));
   EXPECT_EQ(short_same.log.q.data(), full_memory);
-  EXPECT_TRUE(bit_identical(short_fresh.log, short_same.log));
-  for (const Eigen::MatrixXd* m : {&short_same.log.q, &short_same.log.qdot, &short_same.log.qdot_meas,
-                                   &short_same.log.x, &short_same.log.x_des, &short_same.log.e,
-                                   &short_same.log.Q_cmd, &short_same.log.Q_applied,
-                                   &short_same.log.F, &short_same.log.Kt})
-    EXPECT_TRUE(m->rightCols(2000).isZero(0.0));
-  EXPECT_TRUE(short_same.log.t.tail(2000).isZero(0.0));
-  EXPECT_TRUE(short_same.log.energy.tail(2000).isZero(0.0));
-  EXPECT_EQ(std::count(short_same.log.status.begin() + 1, short_same.log.status.end(), 0), 2000);
+  EXPECT_TRUE(bit_identical(short_fresh.log, short_same.log));  // every field, tails included
+  EXPECT_TRUE(short_same.log.q.rightCols(2000).isZero(0.0));
 }
 
 TEST(Seeds, DifferentSeedsGiveDifferentNoise) {
